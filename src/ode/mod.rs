@@ -1,0 +1,2 @@
+//! Safe wrapper over the `ode-sys` bindings.
+//! STUB: the ODE work replaces this file.

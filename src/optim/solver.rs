@@ -1,0 +1,80 @@
+//! The step-wise solver interface: state in, state out, so that a caller can
+//! run, observe, stop and checkpoint a search.
+//!
+//! A generation is one `ask` (the positions to evaluate) followed by one
+//! `tell` (their evaluations). The caller evaluates in between, so it decides
+//! how (sequentially, on a thread pool, in sandboxed processes). The random
+//! stream is passed in, never owned, so a checkpoint is `(state, rng)`.
+
+use super::problem::{Bounds, Direction, Evaluation, Problem};
+use crate::seed::SearchRng;
+use serde::{Deserialize, Serialize};
+
+/// The best position found so far, with its evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BestSoFar {
+    /// The position.
+    pub position: Vec<f64>,
+    /// Its evaluation (value and tag).
+    pub evaluation: Evaluation,
+}
+
+/// What every solver's state exposes to observers and to the runner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    /// Generations completed (ask + tell pairs).
+    pub generation: usize,
+    /// Objective evaluations so far.
+    pub evaluations: usize,
+    /// Best so far, once anything was evaluated.
+    pub best: Option<BestSoFar>,
+}
+
+/// A search algorithm. Implementations are stateless; everything that
+/// changes lives in [`SolverState`], which serialises for checkpoints.
+pub trait Solver: Send + Sync {
+    /// The initial state for a problem with these bounds and direction.
+    fn init(&self, bounds: &Bounds, direction: Direction, rng: &mut SearchRng) -> SolverState;
+    /// The positions to evaluate in the next generation.
+    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>>;
+    /// Feed back the evaluations of the positions returned by the last `ask`,
+    /// in the same order.
+    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, rng: &mut SearchRng);
+    /// Whether the generation budget is used up.
+    fn is_done(&self, state: &SolverState) -> bool;
+}
+
+/// The serialisable state of any solver.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverState {
+    /// Counters and best-so-far.
+    pub progress: Progress,
+    /// The algorithm-specific part.
+    pub inner: InnerState,
+}
+
+/// Algorithm-specific state. (Filled in by the solvers.)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum InnerState {
+    /// Placeholder until the solvers land.
+    Empty,
+}
+
+/// Run a solver to completion on a problem, calling `observe` after every
+/// generation. The convenience loop for library users; the experiment runner
+/// drives `ask`/`tell` itself to checkpoint between generations.
+pub fn run_to_end<P: Problem + ?Sized>(
+    solver: &dyn Solver,
+    problem: &P,
+    rng: &mut SearchRng,
+    mut observe: impl FnMut(&SolverState),
+) -> SolverState {
+    let mut state = solver.init(problem.bounds(), problem.direction(), rng);
+    while !solver.is_done(&state) {
+        let xs = solver.ask(&mut state, rng);
+        let evals = problem.evaluate_batch(&xs);
+        solver.tell(&mut state, evals, rng);
+        observe(&state);
+    }
+    state
+}

@@ -1,0 +1,2 @@
+//! Convergence figures (SVG and PNG).
+//! STUB: the experiment work replaces this file.
