@@ -1,0 +1,2 @@
+//! STUB benchmark, to be written.
+fn main() {}
