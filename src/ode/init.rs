@@ -1,0 +1,176 @@
+//! One-time initialisation of ODE and the routing of ODE's text into Rust.
+//!
+//! ODE reports through three handlers: *messages* (ODE continues, e.g.
+//! `LCP internal error, s <= 0`), *debug* (a failed internal assertion; ODE
+//! calls `abort()` right after the handler returns) and *error* (`dError`;
+//! ODE calls `exit(1)` after). The `ode-sys` shim formats the `va_list` in C
+//! and calls [`sink`] with the finished text. Nothing is printed: messages are
+//! kept per thread (the thread whose ODE call produced them) and can be read
+//! with [`take_messages`]. Fatal text is additionally written to a file
+//! descriptor chosen by the crash sandbox, so the parent process learns why
+//! its child died.
+
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::ffi::CStr;
+use std::os::raw::{c_char, c_int};
+use std::sync::atomic::{AtomicI32, Ordering};
+use std::sync::{Mutex, Once};
+
+static INIT: Once = Once::new();
+
+/// How many messages each thread keeps (oldest dropped first).
+pub const MESSAGES_KEPT: usize = 64;
+
+/// File descriptor that receives fatal ODE text (debug/error), or -1.
+static FATAL_FD: AtomicI32 = AtomicI32::new(-1);
+
+/// Serialises every use of ODE's one process-global random number generator
+/// (`dRandSetSeed`, `dRandGetSeed` and `dWorldQuickStep` with more than 8
+/// iterations, which draws from it).
+pub(crate) static RNG_LOCK: Mutex<()> = Mutex::new(());
+
+thread_local! {
+    static MESSAGES: RefCell<VecDeque<OdeMessage>> = const { RefCell::new(VecDeque::new()) };
+}
+
+/// The kind of text ODE reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MessageKind {
+    /// `dMessage`: informational, ODE continues.
+    Message,
+    /// `dDebug`: a failed internal assertion; ODE aborts after reporting.
+    Debug,
+    /// `dError`: a fatal error; ODE exits after reporting.
+    Error,
+}
+
+/// One piece of text reported by ODE.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OdeMessage {
+    /// Which handler ODE called.
+    pub kind: MessageKind,
+    /// ODE's error number.
+    pub code: i32,
+    /// The formatted text.
+    pub text: String,
+}
+
+/// Initialise ODE once for the process (`dInitODE2(0)`) and install the
+/// handlers that route ODE's text into Rust.
+///
+/// Every constructor in [`crate::ode`] calls this; call it yourself only if
+/// you use ODE through other means (the C reference programs in the tests).
+/// ODE is never closed (`dCloseODE` uses plain static counters and would
+/// race with worlds alive on other threads); the OS reclaims it at exit.
+pub fn init() {
+    INIT.call_once(|| {
+        // SAFETY: `Once` guarantees this runs exactly once, before any other
+        // wrapper function can reach ODE; `sink` is an `extern "C"` function
+        // with the signature the shim expects and never unwinds.
+        unsafe {
+            ode_sys::dInitODE2(0);
+            ode_sys::nepso_ode_install_handlers(Some(sink));
+        }
+    });
+}
+
+/// Remove and return the messages ODE reported on this thread so far
+/// (at most [`MESSAGES_KEPT`], oldest first).
+pub fn take_messages() -> Vec<OdeMessage> {
+    MESSAGES.with(|m| m.borrow_mut().drain(..).collect())
+}
+
+/// Send future fatal ODE text (debug/error) to `fd` as well (`-1`: stop).
+/// Used by the crash sandbox in its child process.
+#[allow(dead_code)]
+pub(crate) fn set_fatal_text_fd(fd: i32) {
+    FATAL_FD.store(fd, Ordering::SeqCst);
+}
+
+/// Called by the C shim with ODE's formatted text.
+extern "C" fn sink(kind: c_int, errnum: c_int, text: *const c_char) {
+    // Never unwind into C: whatever happens here stays here.
+    let _ = std::panic::catch_unwind(|| {
+        if text.is_null() {
+            return;
+        }
+        // SAFETY: the shim passes a NUL-terminated buffer that lives for the
+        // duration of this call.
+        let bytes = unsafe { CStr::from_ptr(text) }.to_bytes();
+        let kind = match kind {
+            0 => MessageKind::Message,
+            1 => MessageKind::Debug,
+            _ => MessageKind::Error,
+        };
+        if kind != MessageKind::Message {
+            let fd = FATAL_FD.load(Ordering::SeqCst);
+            if fd >= 0 {
+                // Written before anything that allocates: ODE aborts next.
+                let line = format!("ODE {kind:?} {errnum}: ");
+                write_all(fd, line.as_bytes());
+                write_all(fd, bytes);
+                write_all(fd, b"\n");
+            }
+        }
+        let msg = OdeMessage {
+            kind,
+            code: errnum,
+            text: String::from_utf8_lossy(bytes).into_owned(),
+        };
+        let _ = MESSAGES.try_with(|m| {
+            if let Ok(mut m) = m.try_borrow_mut() {
+                if m.len() == MESSAGES_KEPT {
+                    m.pop_front();
+                }
+                m.push_back(msg);
+            }
+        });
+    });
+}
+
+fn write_all(fd: i32, mut bytes: &[u8]) {
+    while !bytes.is_empty() {
+        // SAFETY: `bytes` is a valid readable buffer of the given length;
+        // write(2) does not retain it.
+        let n = unsafe { libc::write(fd, bytes.as_ptr().cast(), bytes.len()) };
+        if n > 0 {
+            bytes = &bytes[n as usize..];
+        } else if n < 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::Interrupted
+        {
+            continue;
+        } else {
+            return;
+        }
+    }
+}
+
+/// ODE's process-global random seed (`dRandGetSeed`), used by
+/// `dWorldQuickStep` with more than 8 iterations.
+pub fn rand_seed() -> u64 {
+    init();
+    let _g = RNG_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    // SAFETY: reads a plain global; serialised by RNG_LOCK.
+    unsafe { ode_sys::dRandGetSeed() as u64 }
+}
+
+/// Set ODE's process-global random seed (`dRandSetSeed`). Only
+/// `dWorldQuickStep` with more than 8 iterations draws from it; see the
+/// module docs on determinism.
+pub fn set_rand_seed(seed: u64) {
+    init();
+    let _g = RNG_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    // SAFETY: writes a plain global; serialised by RNG_LOCK.
+    unsafe { ode_sys::dRandSetSeed(seed as std::os::raw::c_ulong) }
+}
+
+/// Send a message through ODE's own `dMessage` path (for tests of the
+/// routing: the text must come back from [`take_messages`], not stderr).
+pub fn emit_test_message(code: i32, text: &str) {
+    init();
+    let c = std::ffi::CString::new(text.replace('\0', " ")).expect("NULs replaced");
+    // SAFETY: "%s" with one NUL-terminated string argument matches dMessage's
+    // printf-style contract.
+    unsafe { ode_sys::dMessage(code, c"%s".as_ptr(), c.as_ptr()) }
+}
