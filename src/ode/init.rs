@@ -84,7 +84,6 @@ pub fn take_messages() -> Vec<OdeMessage> {
 
 /// Send future fatal ODE text (debug/error) to `fd` as well (`-1`: stop).
 /// Used by the crash sandbox in its child process.
-#[allow(dead_code)]
 pub(crate) fn set_fatal_text_fd(fd: i32) {
     FATAL_FD.store(fd, Ordering::SeqCst);
 }

@@ -82,7 +82,6 @@ pub use body::{Axis, BodyHandle, Mass, Rotation};
 pub use contact::{SurfaceParams, MAX_CONTACTS_PER_PAIR};
 pub use error::{OdeError, Quantity, StepError};
 pub use geom::GeomHandle;
-#[allow(unused_imports)] // used by the sandbox (next commit)
 pub(crate) use init::set_fatal_text_fd;
 pub use init::{
     emit_test_message, init, rand_seed, set_rand_seed, take_messages, MessageKind, OdeMessage,
