@@ -75,6 +75,7 @@ mod error;
 mod geom;
 mod init;
 mod joint;
+pub mod scenes;
 pub mod test_aid;
 mod world;
 
