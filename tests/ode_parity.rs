@@ -98,6 +98,21 @@ fn hinge_chain_world_step_is_bit_identical_to_c() {
         "inner angles {:?}",
         &r.joints[..CHAIN_LINKS]
     );
+    // The bottom link brushes the ground.
+    assert!(r.contacts > 0);
+}
+
+#[test]
+fn the_comparison_detects_a_one_step_difference() {
+    let r = hinge_chain(Stepper::Step, 1000).unwrap();
+    let c = c_chain(Stepper::Step, 999);
+    let same = r
+        .states
+        .iter()
+        .flatten()
+        .zip(c.states.iter().flatten())
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    assert!(!same);
 }
 
 #[test]
