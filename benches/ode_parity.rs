@@ -1,2 +1,146 @@
-//! STUB benchmark, to be written.
-fn main() {}
+//! Rust wrapper vs ODE's C API on the same scenes, interleaved in one
+//! process: alternating batches (the order flips every repetition), median
+//! time per step of each, and the ratio Rust/C (target <= 1.02). Also the
+//! crash sandbox's overhead per call.
+//!
+//! Run: `cargo bench --bench ode_parity` (set `ODE_BENCH_REPS` for more
+//! repetitions).
+
+use nepso::ode::scenes::{box_on_plane, hinge_chain, Stepper, CHAIN_LINKS};
+use std::hint::black_box;
+use std::time::Instant;
+
+extern "C" {
+    fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;
+    fn nepso_ref_hinge_chain(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
+}
+
+#[derive(Clone, Copy)]
+enum Scene {
+    Box,
+    Chain,
+}
+
+fn run_rust(scene: Scene, stepper: Stepper, steps: usize) -> f64 {
+    let r = match scene {
+        Scene::Box => box_on_plane(stepper, steps),
+        Scene::Chain => hinge_chain(stepper, steps),
+    }
+    .expect("scene runs");
+    r.states[0][2]
+}
+
+fn run_c(scene: Scene, stepper: Stepper, steps: usize) -> f64 {
+    let mut out = vec![0.0f64; 15 * CHAIN_LINKS];
+    // SAFETY: `out` is large enough for either program's output; ODE is
+    // initialised by nepso::ode::init() in main.
+    unsafe {
+        match scene {
+            Scene::Box => nepso_ref_box_on_plane(stepper.c_code(), steps as i32, out.as_mut_ptr()),
+            Scene::Chain => nepso_ref_hinge_chain(stepper.c_code(), steps as i32, out.as_mut_ptr()),
+        }
+    };
+    out[2]
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn time_us_per_step(f: impl FnOnce() -> f64, steps: usize) -> f64 {
+    let t = Instant::now();
+    black_box(f());
+    t.elapsed().as_secs_f64() * 1e6 / steps as f64
+}
+
+fn main() {
+    nepso::ode::init();
+    let reps: usize = std::env::var("ODE_BENCH_REPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(21);
+    let steps = 2000;
+    let cases = [
+        ("box_on_plane  dWorldStep       ", Scene::Box, Stepper::Step),
+        (
+            "box_on_plane  QuickStep(8)     ",
+            Scene::Box,
+            Stepper::Quick(8),
+        ),
+        (
+            "hinge_chain   dWorldStep       ",
+            Scene::Chain,
+            Stepper::Step,
+        ),
+        (
+            "hinge_chain   QuickStep(8)     ",
+            Scene::Chain,
+            Stepper::Quick(8),
+        ),
+        (
+            "hinge_chain   QuickStep(20)    ",
+            Scene::Chain,
+            Stepper::Quick(20),
+        ),
+    ];
+    println!("ode_parity: {reps} interleaved repetitions of {steps} steps (dt = 1 ms) per case");
+    println!(
+        "{:<32} {:>12} {:>12} {:>10}",
+        "scene / stepper", "Rust us/step", "C us/step", "Rust/C"
+    );
+    let mut worst: f64 = 0.0;
+    for (name, scene, stepper) in cases {
+        // Warm-up, and a check that both sides agree bit for bit.
+        nepso::ode::set_rand_seed(1);
+        let a = run_rust(scene, stepper, steps);
+        nepso::ode::set_rand_seed(1);
+        let b = run_c(scene, stepper, steps);
+        assert_eq!(a.to_bits(), b.to_bits(), "{name}: Rust and C disagree");
+        let (mut rs, mut cs, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+        for rep in 0..reps {
+            let (r, c) = if rep % 2 == 0 {
+                let r = time_us_per_step(|| run_rust(scene, stepper, steps), steps);
+                let c = time_us_per_step(|| run_c(scene, stepper, steps), steps);
+                (r, c)
+            } else {
+                let c = time_us_per_step(|| run_c(scene, stepper, steps), steps);
+                let r = time_us_per_step(|| run_rust(scene, stepper, steps), steps);
+                (r, c)
+            };
+            rs.push(r);
+            cs.push(c);
+            ratios.push(r / c);
+        }
+        let (r, c, ratio) = (median(&mut rs), median(&mut cs), median(&mut ratios));
+        worst = worst.max(ratio);
+        println!("{name:<32} {r:>12.3} {c:>12.3} {ratio:>10.4}");
+    }
+    println!("worst median ratio Rust/C: {worst:.4} (target <= 1.02)");
+
+    // Sandbox overhead: a trivial closure through fork vs in the process.
+    let calls = 200;
+    let mut forked = Vec::new();
+    for _ in 0..calls {
+        let t = Instant::now();
+        black_box(nepso::sandbox::isolated(|| black_box(42u64)).expect("child ok"));
+        forked.push(t.elapsed().as_secs_f64() * 1e6);
+    }
+    let mut inproc = Vec::new();
+    for _ in 0..calls {
+        let t = Instant::now();
+        black_box(nepso::sandbox::run_in_process(|| black_box(42u64)).expect("ok"));
+        inproc.push(t.elapsed().as_secs_f64() * 1e6);
+    }
+    println!(
+        "sandbox::isolated overhead per call (trivial closure, median of {calls}): \
+         fork {:.1} us, in-process {:.3} us",
+        median(&mut forked),
+        median(&mut inproc)
+    );
+}
