@@ -6,32 +6,35 @@
 //! Run: `cargo bench --bench ode_parity` (set `ODE_BENCH_REPS` for more
 //! repetitions).
 
-use nepso::ode::scenes::{box_on_plane, hinge_chain, Stepper, CHAIN_LINKS};
+use nepso::ode::scenes::{box_on_plane, hinge_chain, legs11, Stepper, CHAIN_LINKS, LEGS11_BODIES};
 use std::hint::black_box;
 use std::time::Instant;
 
 extern "C" {
     fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;
     fn nepso_ref_hinge_chain(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
+    fn nepso_ref_legs11(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
 }
 
 #[derive(Clone, Copy)]
 enum Scene {
     Box,
     Chain,
+    Legs11,
 }
 
 fn run_rust(scene: Scene, stepper: Stepper, steps: usize) -> f64 {
     let r = match scene {
         Scene::Box => box_on_plane(stepper, steps),
         Scene::Chain => hinge_chain(stepper, steps),
+        Scene::Legs11 => legs11(stepper, steps),
     }
     .expect("scene runs");
     r.states[0][2]
 }
 
 fn run_c(scene: Scene, stepper: Stepper, steps: usize) -> f64 {
-    let mut out = vec![0.0f64; 15 * CHAIN_LINKS];
+    let mut out = vec![0.0f64; (15 * CHAIN_LINKS).max(13 * LEGS11_BODIES)];
     // SAFETY: `out` is large enough for either program's output; ODE is
     // initialised by nepso::ode::init() in main.
     unsafe {

@@ -2,11 +2,26 @@
 //! wrapper and through the C program in `csrc/` (the same ODE calls in the
 //! same order), and the final body states must be bit-identical.
 
-use nepso::ode::scenes::{box_on_plane, hinge_chain, SceneResult, Stepper, CHAIN_LINKS};
+use nepso::ode::scenes::{
+    box_on_plane, hinge_chain, legs11, SceneResult, Stepper, CHAIN_LINKS, LEGS11_BODIES,
+};
 
 extern "C" {
     fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;
     fn nepso_ref_hinge_chain(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
+    fn nepso_ref_legs11(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
+}
+
+fn c_legs11(stepper: Stepper, steps: usize) -> SceneResult {
+    nepso::ode::init();
+    let mut out = vec![0.0f64; 13 * LEGS11_BODIES];
+    // SAFETY: `out` has the 13 * 11 doubles the C program writes.
+    let contacts = unsafe { nepso_ref_legs11(stepper.c_code(), steps as i32, out.as_mut_ptr()) };
+    SceneResult {
+        states: out.chunks(13).map(|c| c.try_into().unwrap()).collect(),
+        joints: Vec::new(),
+        contacts: contacts as u64,
+    }
 }
 
 fn c_box(stepper: Stepper, steps: usize) -> SceneResult {
@@ -124,6 +139,16 @@ fn hinge_chain_quick_step_is_bit_identical_to_c() {
         nepso::ode::set_rand_seed(777);
         let c = c_chain(Stepper::Quick(iters), STEPS);
         assert_bit_identical(&r, &c);
+    }
+}
+
+#[test]
+fn legs11_is_bit_identical_to_c_with_both_steppers() {
+    for stepper in [Stepper::Step, Stepper::Quick(8)] {
+        let r = legs11(stepper, 3000).unwrap();
+        let c = c_legs11(stepper, 3000);
+        assert_bit_identical(&r, &c);
+        assert!(r.contacts > 100, "feet touched the ground: {}", r.contacts);
     }
 }
 

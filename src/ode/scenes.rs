@@ -166,3 +166,97 @@ pub fn hinge_chain(stepper: Stepper, steps: usize) -> Result<SceneResult, StepEr
         contacts,
     })
 }
+
+/// Bodies in [`legs11`].
+pub const LEGS11_BODIES: usize = 11;
+
+/// An 11-body, 10-hinge two-legged figure: a 10 kg torso and, per leg, a
+/// point-like hip-roll link, thigh, shank, point-like ankle link and box
+/// foot; hinge stops ±1.2 rad; PD torques (kp 50, kd 2) toward
+/// `0.3 * chain_torque(k, j)`; only feet and torso collide, and only with
+/// the ground (category/collide bits). A biped-sized load for the parity
+/// benchmark, not the paper's robot. C twin: `nepso_ref_legs11` in
+/// `csrc/legs11.c`.
+pub fn legs11(stepper: Stepper, steps: usize) -> Result<SceneResult, StepError> {
+    use super::{BodyHandle, HingeHandle, OdeError};
+    const GROUND: u64 = 1;
+    const ROBOT: u64 = 2;
+    let mut w = World::new().map_err(StepError::Invalid)?;
+    w.set_surface(SurfaceParams {
+        mu: 1.0,
+        soft_erp: Some(0.2),
+        soft_cfm: Some(1e-5),
+        bounce: None,
+        max_contacts: 4,
+    })
+    .map_err(StepError::Invalid)?;
+    let hinges = (|| -> Result<Vec<HingeHandle>, OdeError> {
+        w.set_gravity([0.0, 0.0, -9.81])?;
+        w.set_erp(0.2)?;
+        w.set_cfm(1e-5)?;
+        let ground = w.create_plane([0.0, 0.0, 1.0], 0.0)?;
+        w.set_category_bits(ground, GROUND);
+        w.set_collide_bits(ground, ROBOT);
+        let body = |w: &mut World, mass: f64, dims: Option<[f64; 3]>, p: [f64; 3]| {
+            let b = w.create_body();
+            let m = match dims {
+                Some(d) => Mass::box_total(mass, d)?,
+                None => Mass::point(mass, [1e-3; 3])?,
+            };
+            w.set_mass(b, &m);
+            w.set_position(b, p)?;
+            Ok::<BodyHandle, OdeError>(b)
+        };
+        let geom = |w: &mut World, b: BodyHandle, d: [f64; 3]| {
+            let g = w.create_box(d)?;
+            w.attach_geom(g, Some(b))?;
+            w.set_category_bits(g, ROBOT);
+            w.set_collide_bits(g, GROUND);
+            Ok::<(), OdeError>(())
+        };
+        let hinge = |w: &mut World, b1, b2, p: [f64; 3], ax: [f64; 3]| {
+            let h = w.create_hinge(b1, Some(b2), p, ax)?;
+            w.set_hinge_stops(h, -1.2, 1.2)?;
+            Ok::<HingeHandle, OdeError>(h)
+        };
+        let (x, y) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        let torso = body(&mut w, 10.0, Some([0.3, 0.2, 0.4]), [0.0, 0.0, 1.08])?;
+        geom(&mut w, torso, [0.3, 0.2, 0.4])?;
+        let mut hinges = Vec::with_capacity(10);
+        for side in 0..2 {
+            let s = if side == 0 { 0.1 } else { -0.1 };
+            let hip = body(&mut w, 0.5, None, [0.0, s, 0.88])?;
+            let thigh = body(&mut w, 3.0, Some([0.05, 0.05, 0.4]), [0.0, s, 0.68])?;
+            let shank = body(&mut w, 2.0, Some([0.05, 0.05, 0.4]), [0.0, s, 0.28])?;
+            let ankle = body(&mut w, 0.2, None, [0.0, s, 0.08])?;
+            let foot = body(&mut w, 1.0, Some([0.2, 0.1, 0.05]), [0.0, s, 0.025])?;
+            geom(&mut w, foot, [0.2, 0.1, 0.05])?;
+            hinges.push(hinge(&mut w, torso, hip, [0.0, s, 0.88], x)?);
+            hinges.push(hinge(&mut w, hip, thigh, [0.0, s, 0.88], y)?);
+            hinges.push(hinge(&mut w, thigh, shank, [0.0, s, 0.48], y)?);
+            hinges.push(hinge(&mut w, shank, ankle, [0.0, s, 0.08], y)?);
+            hinges.push(hinge(&mut w, ankle, foot, [0.0, s, 0.08], x)?);
+        }
+        Ok(hinges)
+    })()
+    .map_err(StepError::Invalid)?;
+    const KP: f64 = 50.0;
+    const KD: f64 = 2.0;
+    let mut contacts = 0u64;
+    for k in 0..steps {
+        for (j, &h) in hinges.iter().enumerate() {
+            let target = 0.3 * chain_torque(k, j);
+            let a = w.hinge_angle(h);
+            let r = w.hinge_angle_rate(h);
+            w.add_hinge_torque(h, KP * (target - a) - KD * r)
+                .map_err(StepError::Invalid)?;
+        }
+        stepper.advance(&mut w, DT)?;
+        contacts += w.contact_count() as u64;
+    }
+    Ok(SceneResult {
+        states: w.bodies().map(|b| w.body_state(b)).collect(),
+        joints: Vec::new(),
+        contacts,
+    })
+}
