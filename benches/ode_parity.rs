@@ -35,12 +35,13 @@ fn run_rust(scene: Scene, stepper: Stepper, steps: usize) -> f64 {
 
 fn run_c(scene: Scene, stepper: Stepper, steps: usize) -> f64 {
     let mut out = vec![0.0f64; (15 * CHAIN_LINKS).max(13 * LEGS11_BODIES)];
-    // SAFETY: `out` is large enough for either program's output; ODE is
+    // SAFETY: `out` is large enough for any program's output; ODE is
     // initialised by nepso::ode::init() in main.
     unsafe {
         match scene {
             Scene::Box => nepso_ref_box_on_plane(stepper.c_code(), steps as i32, out.as_mut_ptr()),
             Scene::Chain => nepso_ref_hinge_chain(stepper.c_code(), steps as i32, out.as_mut_ptr()),
+            Scene::Legs11 => nepso_ref_legs11(stepper.c_code(), steps as i32, out.as_mut_ptr()),
         }
     };
     out[2]
