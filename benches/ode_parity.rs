@@ -92,6 +92,21 @@ fn main() {
             Scene::Chain,
             Stepper::Quick(20),
         ),
+        (
+            "legs11        dWorldStep       ",
+            Scene::Legs11,
+            Stepper::Step,
+        ),
+        (
+            "legs11        QuickStep(8)     ",
+            Scene::Legs11,
+            Stepper::Quick(8),
+        ),
+        (
+            "legs11        QuickStep(20)    ",
+            Scene::Legs11,
+            Stepper::Quick(20),
+        ),
     ];
     println!("ode_parity: {reps} interleaved repetitions of {steps} steps (dt = 1 ms) per case");
     println!(
