@@ -179,3 +179,39 @@ fn near(ctx: &mut CollideCtx<'_>, o1: sys::dGeomID, o2: sys::dGeomID) {
         ctx.count += n;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ode::{Mass, World};
+
+    /// A panic inside the near callback does not unwind through ODE: it is
+    /// caught, dSpaceCollide finishes, and the panic is re-raised after.
+    #[test]
+    fn a_panic_in_the_near_callback_is_re_raised_after_ode_returns() {
+        let mut w = World::new().unwrap();
+        for _ in 0..2 {
+            let b = w.create_body();
+            w.set_mass(b, &Mass::sphere_total(1.0, 0.1).unwrap());
+            let g = w.create_sphere(0.1).unwrap();
+            w.attach_geom(g, Some(b)).unwrap();
+        }
+        // An empty contact buffer makes `near` index out of bounds: a panic
+        // on the Rust side of the callback.
+        let mut empty: [sys::dContact; 0] = [];
+        let mut ctx = CollideCtx {
+            world: w.world,
+            group: w.contact_group,
+            contacts: &mut empty,
+            count: 0,
+            panic: None,
+        };
+        let space = w.space;
+        let r = std::panic::catch_unwind(AssertUnwindSafe(|| collide(space, &mut ctx)));
+        let msg = crate::sandbox::panic_text(r.unwrap_err().as_ref());
+        assert!(msg.contains("index out of bounds"), "{msg}");
+        // ODE is fine afterwards: the world still steps and collides.
+        w.step(0.001).unwrap();
+        assert!(w.contact_count() > 0);
+    }
+}
