@@ -104,6 +104,11 @@ fn resting_box_stays_put() {
     let q = w.quaternion(b);
     assert!((q[0] - 1.0).abs() < 1e-6, "{q:?}");
     assert_eq!(w.contact_count(), 4);
+    assert_eq!(w.contacts_of(g), 4);
+    let pairs = w.contact_pairs();
+    assert_eq!(pairs.len(), 1);
+    assert_eq!(pairs[0].2, 4);
+    assert!(pairs[0].0 == g || pairs[0].1 == g);
 }
 
 /// A hinge driven hard against its stop stays at the stop.

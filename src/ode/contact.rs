@@ -111,6 +111,9 @@ pub(crate) struct CollideCtx<'a> {
     pub contacts: &'a mut [sys::dContact],
     /// Contact joints created so far in this collision pass.
     pub count: usize,
+    /// Colliding geom pairs of this pass with their contact counts (cleared
+    /// by the caller; reuses its capacity, so no allocation per step).
+    pub pairs: &'a mut Vec<(sys::dGeomID, sys::dGeomID, u32)>,
     /// A panic caught inside the callback, re-raised after `dSpaceCollide`.
     pub panic: Option<Box<dyn Any + Send + 'static>>,
 }
@@ -177,6 +180,9 @@ fn near(ctx: &mut CollideCtx<'_>, o1: sys::dGeomID, o2: sys::dGeomID) {
             sys::dJointAttach(j, b1, b2);
         }
         ctx.count += n;
+        if n > 0 {
+            ctx.pairs.push((o1, o2, n as u32));
+        }
     }
 }
 
@@ -199,11 +205,13 @@ mod tests {
         // An empty contact buffer makes `near` index out of bounds: a panic
         // on the Rust side of the callback.
         let mut empty: [sys::dContact; 0] = [];
+        let mut pairs = Vec::new();
         let mut ctx = CollideCtx {
             world: w.world,
             group: w.contact_group,
             contacts: &mut empty,
             count: 0,
+            pairs: &mut pairs,
             panic: None,
         };
         let space = w.space;

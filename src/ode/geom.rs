@@ -220,4 +220,33 @@ impl World {
     pub fn geom_count(&self) -> usize {
         self.geoms.len()
     }
+
+    fn geom_handle_of(&self, g: sys::dGeomID) -> Option<GeomHandle> {
+        self.geoms.iter().position(|&x| x == g).map(|i| GeomHandle {
+            world: self.id,
+            index: i as u32,
+        })
+    }
+
+    /// Contact joints the last step created that involve geom `g` (e.g.
+    /// "is this foot on the ground?").
+    pub fn contacts_of(&self, g: GeomHandle) -> usize {
+        let gp = self.geom_ptr(g);
+        self.contact_pairs
+            .iter()
+            .filter(|(a, b, _)| *a == gp || *b == gp)
+            .map(|(_, _, n)| *n as usize)
+            .sum()
+    }
+
+    /// The geom pairs that touched in the last step, with their number of
+    /// contact joints, in collision order.
+    pub fn contact_pairs(&self) -> Vec<(GeomHandle, GeomHandle, usize)> {
+        self.contact_pairs
+            .iter()
+            .filter_map(|&(a, b, n)| {
+                Some((self.geom_handle_of(a)?, self.geom_handle_of(b)?, n as usize))
+            })
+            .collect()
+    }
 }

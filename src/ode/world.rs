@@ -80,6 +80,7 @@ pub struct World {
     pub(crate) geoms: Vec<sys::dGeomID>,
     pub(crate) joints: Vec<sys::dJointID>,
     contacts: Vec<sys::dContact>,
+    pub(crate) contact_pairs: Vec<(sys::dGeomID, sys::dGeomID, u32)>,
     surface: SurfaceParams,
     limits: DivergenceLimits,
     last_contacts: usize,
@@ -136,6 +137,7 @@ impl World {
                 geoms: Vec::new(),
                 joints: Vec::new(),
                 contacts: Vec::new(),
+                contact_pairs: Vec::new(),
                 surface,
                 limits: DivergenceLimits::default(),
                 last_contacts: 0,
@@ -362,11 +364,13 @@ impl World {
 
     #[inline]
     fn collide_now(&mut self) {
+        self.contact_pairs.clear();
         let mut ctx = CollideCtx {
             world: self.world,
             group: self.contact_group,
             contacts: &mut self.contacts,
             count: 0,
+            pairs: &mut self.contact_pairs,
             panic: None,
         };
         collide(self.space, &mut ctx);
