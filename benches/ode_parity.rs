@@ -1,6 +1,8 @@
 //! Rust wrapper vs ODE's C API on the same scenes, interleaved in one
 //! process: alternating batches (the order flips every repetition), median
-//! time per step of each, and the ratio Rust/C (target <= 1.02). Also the
+//! time per step of each, and the ratio Rust/C (target <= 1.02): the
+//! "Rust/C" column is the median of the paired per-repetition ratios (the
+//! headline), "min/min" the ratio of the fastest batches. Also the
 //! crash sandbox's overhead per call.
 //!
 //! Run: `cargo bench --bench ode_parity` (set `ODE_BENCH_REPS` for more
@@ -68,8 +70,8 @@ fn main() {
     let reps: usize = std::env::var("ODE_BENCH_REPS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(21);
-    let steps = 2000;
+        .unwrap_or(41);
+    let steps = 1000;
     let cases = [
         ("box_on_plane  dWorldStep       ", Scene::Box, Stepper::Step),
         (
@@ -110,8 +112,8 @@ fn main() {
     ];
     println!("ode_parity: {reps} interleaved repetitions of {steps} steps (dt = 1 ms) per case");
     println!(
-        "{:<32} {:>12} {:>12} {:>10}",
-        "scene / stepper", "Rust us/step", "C us/step", "Rust/C"
+        "{:<32} {:>12} {:>12} {:>10} {:>10}",
+        "scene / stepper", "Rust us/step", "C us/step", "Rust/C", "min/min"
     );
     let mut worst: f64 = 0.0;
     for (name, scene, stepper) in cases {
@@ -136,9 +138,14 @@ fn main() {
             cs.push(c);
             ratios.push(r / c);
         }
+        let rmin = rs.iter().cloned().fold(f64::INFINITY, f64::min);
+        let cmin = cs.iter().cloned().fold(f64::INFINITY, f64::min);
         let (r, c, ratio) = (median(&mut rs), median(&mut cs), median(&mut ratios));
         worst = worst.max(ratio);
-        println!("{name:<32} {r:>12.3} {c:>12.3} {ratio:>10.4}");
+        println!(
+            "{name:<32} {r:>12.3} {c:>12.3} {ratio:>10.4} {:>10.4}",
+            rmin / cmin
+        );
     }
     println!("worst median ratio Rust/C: {worst:.4} (target <= 1.02)");
 
@@ -162,4 +169,34 @@ fn main() {
         median(&mut forked),
         median(&mut inproc)
     );
+    // And on episode-sized jobs: legs11 for 250 and 2000 steps.
+    for ep_steps in [250, 2000] {
+        let episode = move || legs11(Stepper::Step, ep_steps).expect("runs").states[0][2];
+        let (mut f_ep, mut i_ep) = (Vec::new(), Vec::new());
+        for rep in 0..21 {
+            let mut fork_once = || {
+                let t = Instant::now();
+                black_box(nepso::sandbox::isolated(episode).expect("child ok"));
+                f_ep.push(t.elapsed().as_secs_f64() * 1e3);
+            };
+            let mut here_once = || {
+                let t = Instant::now();
+                black_box(nepso::sandbox::run_in_process(episode).expect("ok"));
+                i_ep.push(t.elapsed().as_secs_f64() * 1e3);
+            };
+            if rep % 2 == 0 {
+                fork_once();
+                here_once();
+            } else {
+                here_once();
+                fork_once();
+            }
+        }
+        let (f, i) = (median(&mut f_ep), median(&mut i_ep));
+        println!(
+            "legs11 episode of {ep_steps} steps: isolated {f:.3} ms, in-process {i:.3} ms, \
+             overhead {:.3} ms",
+            f - i
+        );
+    }
 }
