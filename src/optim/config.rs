@@ -1,9 +1,42 @@
-//! Method configuration as scenario files spell it (`[[methods]]` tables).
-//! STUB: the optimiser work replaces this file; the names below are the
-//! contract the experiment runner builds against.
+//! Method configuration as scenario files spell it (`[[methods]]` tables),
+//! the interpretation options shared by the swarm methods (`[interpretation]`),
+//! validation, and [`build_solver`].
+//!
+//! Every parameter of the paper's Tables 5 and 10 is a [`MethodConfig`]
+//! field; every place where Sections 3–4 leave the implementation open is a
+//! named [`SwarmOptions`] field with a documented default (see
+//! `docs/interpretations/optim.md`).
 
+use super::cmaes::CmaEs;
+use super::random_search::RandomSearch;
 use super::solver::Solver;
+use super::swarm::{Rule, SwarmSolver};
 use serde::{Deserialize, Serialize};
+
+/// Which algorithm a method runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Algorithm {
+    /// Canonical PSO, eq. (13) with a local best.
+    Canonical,
+    /// PSO variant 1, eq. (15): inertia `alpha` and a local best.
+    Variant1,
+    /// PSO variant 2, eq. (16): the global best.
+    Variant2,
+    /// PSO variant 3, the Gaussian swarm of eq. (17).
+    Variant3,
+    /// NEPSO, eq. (18) with the experience repository and eqs. (19)–(22).
+    Nepso,
+    /// CMA-ES baseline (NOT from the paper; context only).
+    Cmaes,
+    /// Uniform random search baseline (NOT from the paper; context only).
+    Random,
+}
+
+impl Algorithm {
+    /// All names accepted in scenario files.
+    pub const NAMES: &'static str = "canonical, variant1, variant2, variant3, nepso, cmaes, random";
+}
 
 /// One method of a scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -11,14 +44,293 @@ use serde::{Deserialize, Serialize};
 pub struct MethodConfig {
     /// Label used in CSVs and figures (e.g. "NEPSO").
     pub name: String,
-    /// Generation budget.
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// Swarm size N (population size lambda for CMA-ES, samples per
+    /// generation for random search).
+    pub swarm: usize,
+    /// Generation budget ("Max generation" of Tables 5 and 10). Whether the
+    /// initial swarm is one of them is [`SwarmOptions::initial_swarm`].
     pub generations: usize,
+    /// Cognition learning factor c1 (canonical, variants 1 and 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c1: Option<f64>,
+    /// Social learning factor c2 (canonical, variants 1 and 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c2: Option<f64>,
+    /// Inertia coefficient alpha (variant 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    /// Sampling number K (NEPSO).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k: Option<usize>,
+    /// Repository size M (NEPSO).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub m: Option<usize>,
+    /// Initial step size of CMA-ES as a fraction of the box width
+    /// (default 0.3; not from the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma0: Option<f64>,
+}
+
+impl MethodConfig {
+    /// A method with only the common fields set; fill the algorithm's
+    /// parameters afterwards.
+    pub fn new(name: &str, algorithm: Algorithm, swarm: usize, generations: usize) -> Self {
+        MethodConfig {
+            name: name.to_string(),
+            algorithm,
+            swarm,
+            generations,
+            c1: None,
+            c2: None,
+            alpha: None,
+            k: None,
+            m: None,
+            sigma0: None,
+        }
+    }
+
+    /// Table 5 of the paper for one of the five PSO methods (swarm 30,
+    /// 50 generations, c1 = c2 = 1.7, alpha = 1.66, K = 10, M = 300).
+    /// The baselines get the same swarm and budget.
+    pub fn table5(algorithm: Algorithm) -> Self {
+        let (name, mut m) = match algorithm {
+            Algorithm::Canonical => ("Canonical PSO", Self::new("", algorithm, 30, 50)),
+            Algorithm::Variant1 => ("PSO Variant 1", Self::new("", algorithm, 30, 50)),
+            Algorithm::Variant2 => ("PSO Variant 2", Self::new("", algorithm, 30, 50)),
+            Algorithm::Variant3 => ("PSO Variant 3", Self::new("", algorithm, 30, 50)),
+            Algorithm::Nepso => ("NEPSO", Self::new("", algorithm, 30, 50)),
+            Algorithm::Cmaes => ("CMA-ES (not in paper)", Self::new("", algorithm, 30, 50)),
+            Algorithm::Random => (
+                "Random search (not in paper)",
+                Self::new("", algorithm, 30, 50),
+            ),
+        };
+        m.name = name.to_string();
+        match algorithm {
+            Algorithm::Canonical | Algorithm::Variant2 => {
+                m.c1 = Some(1.7);
+                m.c2 = Some(1.7);
+            }
+            Algorithm::Variant1 => {
+                m.c1 = Some(1.7);
+                m.c2 = Some(1.7);
+                m.alpha = Some(1.66);
+            }
+            Algorithm::Nepso => {
+                m.k = Some(10);
+                m.m = Some(300);
+            }
+            _ => {}
+        }
+        m
+    }
+}
+
+/// How a position component that leaves the box is brought back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundHandling {
+    /// Clip the position to the box; keep the velocity.
+    Clip,
+    /// Clip the position and set that velocity component to zero.
+    ClipZeroVelocity,
+    /// Mirror the position at the bound (repeatedly, so it lands inside)
+    /// and reverse that velocity component.
+    Reflect,
+    /// Redraw that component uniformly in its interval; keep the velocity.
+    Random,
+}
+
+/// A velocity limit per component, as a fraction of the box width.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ClampRepr", into = "ClampRepr")]
+pub enum VelocityClamp {
+    /// No limit.
+    None,
+    /// |v_d| <= fraction * (upper_d - lower_d).
+    Fraction(f64),
+}
+
+/// Scenario spelling of [`VelocityClamp`]: `"none"` or a positive number.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+enum ClampRepr {
+    Name(String),
+    Fraction(f64),
+}
+
+impl TryFrom<ClampRepr> for VelocityClamp {
+    type Error = String;
+    fn try_from(r: ClampRepr) -> Result<Self, String> {
+        match r {
+            ClampRepr::Name(s) if s == "none" => Ok(VelocityClamp::None),
+            ClampRepr::Name(s) => Err(format!(
+                "velocity_clamp: got \"{s}\"; allowed: \"none\" or a number > 0 (fraction of the range)"
+            )),
+            ClampRepr::Fraction(f) if f.is_finite() && f > 0.0 => Ok(VelocityClamp::Fraction(f)),
+            ClampRepr::Fraction(f) => Err(format!(
+                "velocity_clamp: got {f}; allowed: \"none\" or a finite number > 0"
+            )),
+        }
+    }
+}
+
+impl From<VelocityClamp> for ClampRepr {
+    fn from(v: VelocityClamp) -> Self {
+        match v {
+            VelocityClamp::None => ClampRepr::Name("none".into()),
+            VelocityClamp::Fraction(f) => ClampRepr::Fraction(f),
+        }
+    }
+}
+
+/// The neighbourhood that defines the local best of eqs. (13) and (15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Topology {
+    /// Ring of particle indices, `ring_radius` neighbours on each side.
+    Ring,
+    /// Everyone (the local best is then the global best).
+    Global,
+}
+
+/// How random factors are drawn: per dimension or once per particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RandomDraw {
+    /// A fresh factor for every component (phi and |randn| are vectors).
+    PerDimension,
+    /// One factor per particle and term, shared by its components.
+    PerParticle,
+}
+
+/// NEPSO kernel bandwidth rule (on coordinates normalised to [0, 1]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bandwidth {
+    /// `h = bandwidth_h` in every dimension.
+    Fixed,
+    /// Scott's rule per dimension on the repository: `sigma_d n^(-1/(d+4))`.
+    Scott,
+    /// Silverman's rule: `(4/(d+2))^(1/(d+4)) sigma_d n^(-1/(d+4))`.
+    Silverman,
+}
+
+/// Where NEPSO draws its K positions (eq. 19).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sampling {
+    /// Uniform in the search box.
+    Uniform,
+    /// A random repository entry plus Gaussian noise of the bandwidth, clipped.
+    AroundEntries,
+    /// Uniform in the bounding box of the repository's entries.
+    BoundingBox,
+}
+
+/// Whether e_best is estimated once per generation or per particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EBest {
+    /// One set of K samples and one e_best shared by the swarm.
+    PerSwarm,
+    /// K fresh samples and an e_best for each particle.
+    PerParticle,
+}
+
+/// What NEPSO does once the repository holds M entries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WhenFull {
+    /// Keep eq. (18); the repository keeps the last M evaluations (FIFO).
+    KeepEq18,
+    /// Switch to eq. (17) (the Gaussian swarm) for the rest of the run.
+    SwitchEq17,
+}
+
+/// Whether the initial (random) swarm uses one generation of the budget.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialSwarm {
+    /// The initial swarm is generation 1: a budget of G means G asks.
+    Counts,
+    /// The initial swarm is extra: a budget of G means G + 1 asks.
+    Extra,
+}
+
+/// How the initial velocities are set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialVelocity {
+    /// All zero.
+    Zero,
+    /// Uniform in `[-w_d, w_d] * vfrac` where `vfrac` is the clamp fraction
+    /// (or 1 without a clamp) and `w_d` the box width.
+    Uniform,
 }
 
 /// Interpretation options shared by the swarm methods of a scenario.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SwarmOptions {}
+/// Every field has a default, so an empty `[interpretation]` table is valid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SwarmOptions {
+    /// Bound handling; default `clip`.
+    pub bounds: BoundHandling,
+    /// Velocity limit; default `0.5` of the width (Vmax = Xmax on a box
+    /// symmetric about 0).
+    pub velocity_clamp: VelocityClamp,
+    /// Local-best neighbourhood; default `ring`.
+    pub topology: Topology,
+    /// Ring neighbours on each side; default 1.
+    pub ring_radius: usize,
+    /// Per-dimension or per-particle phi and |randn|; default `per_dimension`.
+    pub random_draw: RandomDraw,
+    /// Initial velocities; default `zero`.
+    pub initial_velocity: InitialVelocity,
+    /// Initial swarm counts as a generation; default `counts`.
+    pub initial_swarm: InitialSwarm,
+    /// NEPSO bandwidth rule; default `fixed`.
+    pub bandwidth: Bandwidth,
+    /// NEPSO fixed bandwidth on normalised coordinates; default 0.1.
+    pub bandwidth_h: f64,
+    /// NEPSO sampling domain; default `uniform`.
+    pub sampling: Sampling,
+    /// NEPSO e_best per swarm or per particle; default `per_swarm`.
+    pub e_best: EBest,
+    /// NEPSO once the repository is full; default `keep_eq18`.
+    pub when_full: WhenFull,
+}
+
+impl Default for SwarmOptions {
+    fn default() -> Self {
+        SwarmOptions {
+            bounds: BoundHandling::Clip,
+            velocity_clamp: VelocityClamp::Fraction(0.5),
+            topology: Topology::Ring,
+            ring_radius: 1,
+            random_draw: RandomDraw::PerDimension,
+            initial_velocity: InitialVelocity::Zero,
+            initial_swarm: InitialSwarm::Counts,
+            bandwidth: Bandwidth::Fixed,
+            bandwidth_h: 0.1,
+            sampling: Sampling::Uniform,
+            e_best: EBest::PerSwarm,
+            when_full: WhenFull::KeepEq18,
+        }
+    }
+}
+
+impl SwarmOptions {
+    /// Number of asks a budget of `generations` allows.
+    pub fn total_asks(&self, generations: usize) -> usize {
+        match self.initial_swarm {
+            InitialSwarm::Counts => generations,
+            InitialSwarm::Extra => generations + 1,
+        }
+    }
+}
 
 /// A configuration error that names the field and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -32,14 +344,291 @@ pub struct ConfigError {
     pub message: String,
 }
 
+fn err(method: &MethodConfig, field: &str, message: impl Into<String>) -> ConfigError {
+    ConfigError {
+        method: method.name.clone(),
+        field: field.to_string(),
+        message: message.into(),
+    }
+}
+
+/// A required positive finite float.
+fn need_f64(m: &MethodConfig, field: &str, v: Option<f64>) -> Result<f64, ConfigError> {
+    match v {
+        None => Err(err(
+            m,
+            field,
+            format!(
+                "required for algorithm {:?}; allowed: a finite number > 0",
+                m.algorithm
+            ),
+        )),
+        Some(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Some(x) => Err(err(
+            m,
+            field,
+            format!("got {x}; allowed: a finite number > 0"),
+        )),
+    }
+}
+
+fn need_usize(m: &MethodConfig, field: &str, v: Option<usize>) -> Result<usize, ConfigError> {
+    match v {
+        None => Err(err(
+            m,
+            field,
+            format!(
+                "required for algorithm {:?}; allowed: an integer >= 1",
+                m.algorithm
+            ),
+        )),
+        Some(0) => Err(err(m, field, "got 0; allowed: an integer >= 1")),
+        Some(x) => Ok(x),
+    }
+}
+
+/// Parameters that the algorithm does not use are an error, so that a typo
+/// such as `alpha` on canonical PSO does not silently do nothing.
+fn forbid<T>(m: &MethodConfig, field: &str, v: &Option<T>) -> Result<(), ConfigError> {
+    if v.is_some() {
+        Err(err(
+            m,
+            field,
+            format!("not used by algorithm {:?}; remove it", m.algorithm),
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// Validate the options (things serde cannot check).
+pub fn validate_options(method: &MethodConfig, o: &SwarmOptions) -> Result<(), ConfigError> {
+    if !(o.bandwidth_h.is_finite() && o.bandwidth_h > 0.0) {
+        return Err(err(
+            method,
+            "interpretation.bandwidth_h",
+            format!("got {}; allowed: a finite number > 0", o.bandwidth_h),
+        ));
+    }
+    if o.topology == Topology::Ring && o.ring_radius == 0 {
+        return Err(err(
+            method,
+            "interpretation.ring_radius",
+            "got 0; allowed: an integer >= 1",
+        ));
+    }
+    Ok(())
+}
+
 /// Build the solver a method describes.
 pub fn build_solver(
     method: &MethodConfig,
-    _options: &SwarmOptions,
+    options: &SwarmOptions,
 ) -> Result<Box<dyn Solver>, ConfigError> {
-    Err(ConfigError {
-        method: method.name.clone(),
-        field: "algorithm".into(),
-        message: "solvers not implemented yet".into(),
-    })
+    validate_options(method, options)?;
+    if method.name.trim().is_empty() {
+        return Err(err(method, "name", "empty; allowed: a non-empty label"));
+    }
+    if method.swarm < 2 {
+        return Err(err(
+            method,
+            "swarm",
+            format!("got {}; allowed: an integer >= 2", method.swarm),
+        ));
+    }
+    if method.generations == 0 {
+        return Err(err(
+            method,
+            "generations",
+            "got 0; allowed: an integer >= 1",
+        ));
+    }
+    let m = method;
+    let total = options.total_asks(m.generations);
+    let rule = match m.algorithm {
+        Algorithm::Canonical | Algorithm::Variant2 => {
+            let c1 = need_f64(m, "c1", m.c1)?;
+            let c2 = need_f64(m, "c2", m.c2)?;
+            forbid(m, "alpha", &m.alpha)?;
+            forbid(m, "k", &m.k)?;
+            forbid(m, "m", &m.m)?;
+            forbid(m, "sigma0", &m.sigma0)?;
+            if m.algorithm == Algorithm::Canonical {
+                Rule::Canonical { c1, c2 }
+            } else {
+                Rule::Variant2 { c1, c2 }
+            }
+        }
+        Algorithm::Variant1 => {
+            let c1 = need_f64(m, "c1", m.c1)?;
+            let c2 = need_f64(m, "c2", m.c2)?;
+            let alpha = need_f64(m, "alpha", m.alpha)?;
+            forbid(m, "k", &m.k)?;
+            forbid(m, "m", &m.m)?;
+            forbid(m, "sigma0", &m.sigma0)?;
+            Rule::Variant1 { c1, c2, alpha }
+        }
+        Algorithm::Variant3 => {
+            forbid(m, "c1", &m.c1)?;
+            forbid(m, "c2", &m.c2)?;
+            forbid(m, "alpha", &m.alpha)?;
+            forbid(m, "k", &m.k)?;
+            forbid(m, "m", &m.m)?;
+            forbid(m, "sigma0", &m.sigma0)?;
+            Rule::Variant3
+        }
+        Algorithm::Nepso => {
+            forbid(m, "c1", &m.c1)?;
+            forbid(m, "c2", &m.c2)?;
+            forbid(m, "alpha", &m.alpha)?;
+            forbid(m, "sigma0", &m.sigma0)?;
+            let k = need_usize(m, "k", m.k)?;
+            let cap = need_usize(m, "m", m.m)?;
+            Rule::Nepso { k, m: cap }
+        }
+        Algorithm::Cmaes => {
+            forbid(m, "c1", &m.c1)?;
+            forbid(m, "c2", &m.c2)?;
+            forbid(m, "alpha", &m.alpha)?;
+            forbid(m, "k", &m.k)?;
+            forbid(m, "m", &m.m)?;
+            let sigma0 = match m.sigma0 {
+                None => 0.3,
+                Some(s) if s.is_finite() && s > 0.0 && s <= 1.0 => s,
+                Some(s) => {
+                    return Err(err(
+                        m,
+                        "sigma0",
+                        format!("got {s}; allowed: a number in (0, 1]"),
+                    ))
+                }
+            };
+            return Ok(Box::new(CmaEs::new(m.swarm, total, sigma0)));
+        }
+        Algorithm::Random => {
+            forbid(m, "c1", &m.c1)?;
+            forbid(m, "c2", &m.c2)?;
+            forbid(m, "alpha", &m.alpha)?;
+            forbid(m, "k", &m.k)?;
+            forbid(m, "m", &m.m)?;
+            forbid(m, "sigma0", &m.sigma0)?;
+            return Ok(Box::new(RandomSearch::new(m.swarm, total)));
+        }
+    };
+    Ok(Box::new(SwarmSolver::new(
+        rule,
+        m.swarm,
+        total,
+        options.clone(),
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_parse_from_toml_with_defaults() {
+        let o: SwarmOptions = toml::from_str("").unwrap();
+        assert_eq!(o, SwarmOptions::default());
+        let o: SwarmOptions = toml::from_str(
+            "bounds = \"reflect\"\nvelocity_clamp = \"none\"\nsampling = \"around_entries\"\ne_best = \"per_particle\"",
+        )
+        .unwrap();
+        assert_eq!(o.bounds, BoundHandling::Reflect);
+        assert_eq!(o.velocity_clamp, VelocityClamp::None);
+        assert_eq!(o.sampling, Sampling::AroundEntries);
+        assert_eq!(o.e_best, EBest::PerParticle);
+        let o: SwarmOptions = toml::from_str("velocity_clamp = 0.2").unwrap();
+        assert_eq!(o.velocity_clamp, VelocityClamp::Fraction(0.2));
+        assert!(toml::from_str::<SwarmOptions>("velocity_clamp = -1.0").is_err());
+        assert!(toml::from_str::<SwarmOptions>("velocity_clamp = \"big\"").is_err());
+        assert!(toml::from_str::<SwarmOptions>("bogus = 1").is_err());
+        // Round trip through TOML.
+        let o = SwarmOptions::default();
+        let s = toml::to_string(&o).unwrap();
+        assert_eq!(toml::from_str::<SwarmOptions>(&s).unwrap(), o);
+    }
+
+    #[test]
+    fn method_validation_names_field() {
+        let mut m = MethodConfig::table5(Algorithm::Variant1);
+        m.alpha = None;
+        let e = build_solver(&m, &SwarmOptions::default()).err().unwrap();
+        assert_eq!(e.field, "alpha");
+        assert_eq!(e.method, "PSO Variant 1");
+        let mut m = MethodConfig::table5(Algorithm::Canonical);
+        m.k = Some(3);
+        assert_eq!(
+            build_solver(&m, &SwarmOptions::default())
+                .err()
+                .unwrap()
+                .field,
+            "k"
+        );
+        let mut m = MethodConfig::table5(Algorithm::Nepso);
+        m.m = Some(0);
+        assert_eq!(
+            build_solver(&m, &SwarmOptions::default())
+                .err()
+                .unwrap()
+                .field,
+            "m"
+        );
+        let mut m = MethodConfig::table5(Algorithm::Canonical);
+        m.c1 = Some(f64::NAN);
+        assert_eq!(
+            build_solver(&m, &SwarmOptions::default())
+                .err()
+                .unwrap()
+                .field,
+            "c1"
+        );
+        let mut m = MethodConfig::table5(Algorithm::Canonical);
+        m.swarm = 1;
+        assert_eq!(
+            build_solver(&m, &SwarmOptions::default())
+                .err()
+                .unwrap()
+                .field,
+            "swarm"
+        );
+        let o = SwarmOptions {
+            bandwidth_h: 0.0,
+            ..SwarmOptions::default()
+        };
+        let m = MethodConfig::table5(Algorithm::Nepso);
+        assert_eq!(
+            build_solver(&m, &o).err().unwrap().field,
+            "interpretation.bandwidth_h"
+        );
+        for a in [
+            Algorithm::Canonical,
+            Algorithm::Variant1,
+            Algorithm::Variant2,
+            Algorithm::Variant3,
+            Algorithm::Nepso,
+            Algorithm::Cmaes,
+            Algorithm::Random,
+        ] {
+            assert!(build_solver(&MethodConfig::table5(a), &SwarmOptions::default()).is_ok());
+        }
+    }
+
+    #[test]
+    fn method_parses_from_toml() {
+        let m: MethodConfig = toml::from_str(
+            "name = \"NEPSO\"\nalgorithm = \"nepso\"\nswarm = 30\ngenerations = 50\nk = 10\nm = 300",
+        )
+        .unwrap();
+        assert_eq!(m, MethodConfig::table5(Algorithm::Nepso));
+        assert!(toml::from_str::<MethodConfig>(
+            "name = \"x\"\nalgorithm = \"pso\"\nswarm = 30\ngenerations = 50"
+        )
+        .is_err());
+        assert!(toml::from_str::<MethodConfig>(
+            "name = \"x\"\nalgorithm = \"nepso\"\nswarm = 30\ngenerations = 50\nkk = 1"
+        )
+        .is_err());
+    }
 }

@@ -53,11 +53,17 @@ pub struct SolverState {
     pub inner: InnerState,
 }
 
-/// Algorithm-specific state. (Filled in by the solvers.)
+/// Algorithm-specific state.
+// One state per run: the size difference between variants does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum InnerState {
-    /// Placeholder until the solvers land.
-    Empty,
+    /// The five swarm methods (canonical PSO, variants 1-3, NEPSO).
+    Swarm(super::swarm::SwarmState),
+    /// CMA-ES (context baseline, not from the paper).
+    Cmaes(super::cmaes::CmaState),
+    /// Uniform random search (context baseline, not from the paper).
+    Random(super::random_search::RandomState),
 }
 
 /// Run a solver to completion on a problem, calling `observe` after every

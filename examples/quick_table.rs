@@ -1,0 +1,51 @@
+//! Quick sanity run (NOT a committed result): the paper's four functions
+//! with Table 5 settings, mean best over a few seeds per method.
+//!
+//! `cargo run --release --example quick_table -- [runs] [key=value ...]`
+//! where `key=value` are `[interpretation]` options in TOML syntax, e.g.
+//! `sampling='"around_entries"'`.
+
+use nepso::functions::{by_name, default_dim};
+use nepso::optim::config::Algorithm;
+use nepso::optim::{build_solver, run_to_end, MethodConfig, SwarmOptions};
+use nepso::seed::run_rng;
+
+fn main() -> anyhow::Result<()> {
+    let mut args = std::env::args().skip(1);
+    let runs: u64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(10);
+    let toml_text: String = args.map(|a| format!("{a}\n")).collect();
+    let options: SwarmOptions = toml::from_str(&toml_text)?;
+    println!("runs = {runs}, options = {options:?}");
+    let algs = [
+        Algorithm::Canonical,
+        Algorithm::Variant1,
+        Algorithm::Variant2,
+        Algorithm::Variant3,
+        Algorithm::Nepso,
+        Algorithm::Cmaes,
+        Algorithm::Random,
+    ];
+    for func in ["rosenbrock-paper", "sphere", "griewank-paper", "rastrigin"] {
+        let f = by_name(func, default_dim(func)?)?;
+        println!("\n{func}");
+        for alg in algs {
+            let m = MethodConfig::table5(alg);
+            let solver = build_solver(&m, &options)?;
+            let mut sum = 0.0;
+            let t = std::time::Instant::now();
+            for r in 0..runs {
+                let mut rng = run_rng(2024, &m.name, r);
+                let s = run_to_end(solver.as_ref(), f.as_ref(), &mut rng, |_| {});
+                sum += s.progress.best.expect("evaluated").evaluation.value;
+            }
+            let us = t.elapsed().as_secs_f64() * 1e6 / runs as f64;
+            println!(
+                "  {:<30} mean best {:>14.8}  {:>9.1} us/run",
+                m.name,
+                sum / runs as f64,
+                us
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,257 @@
+//! CMA-ES, (mu/mu_w, lambda) with the standard default parameters of
+//! Hansen's tutorial (arXiv:1604.00772, Table 1): a context baseline, NOT
+//! from the paper. It works on coordinates normalised to [0, 1]; candidates
+//! outside the box are repaired by clipping and the repaired points enter
+//! the update (so the distribution follows what was evaluated). The initial
+//! mean is uniform in the box, the initial step `sigma0` of the range.
+
+use super::problem::{Bounds, Direction, Evaluation};
+use super::rules::Draws;
+use super::solver::{InnerState, Progress, Solver, SolverState};
+use super::swarm::{sanitize, update_progress};
+use crate::seed::SearchRng;
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use rand::Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+
+/// The state of a CMA-ES run (normalised coordinates).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CmaState {
+    /// Lower corner.
+    pub lower: Vec<f64>,
+    /// Upper corner.
+    pub upper: Vec<f64>,
+    /// Minimise or maximise.
+    pub direction: Direction,
+    /// Distribution mean.
+    pub mean: Vec<f64>,
+    /// Step size.
+    pub sigma: f64,
+    /// Covariance, row-major `n x n`.
+    pub cov: Vec<f64>,
+    /// Evolution path of sigma.
+    pub ps: Vec<f64>,
+    /// Evolution path of C.
+    pub pc: Vec<f64>,
+    /// Candidates of the last ask (normalised, repaired), flat.
+    pub candidates: Vec<f64>,
+    /// Completed updates.
+    pub updates: usize,
+    /// Whether an ask awaits its tell.
+    pub pending: bool,
+}
+
+/// The strategy parameters.
+#[derive(Debug, Clone)]
+pub struct CmaEs {
+    lambda: usize,
+    total_asks: usize,
+    sigma0: f64,
+}
+
+struct Params {
+    mu: usize,
+    weights: Vec<f64>,
+    mueff: f64,
+    cc: f64,
+    cs: f64,
+    c1: f64,
+    cmu: f64,
+    damps: f64,
+    chi_n: f64,
+}
+
+impl CmaEs {
+    /// `lambda` candidates per generation, `total_asks` generations, initial
+    /// step `sigma0` as a fraction of the box width.
+    pub fn new(lambda: usize, total_asks: usize, sigma0: f64) -> Self {
+        CmaEs {
+            lambda,
+            total_asks,
+            sigma0,
+        }
+    }
+
+    fn params(&self, n: usize) -> Params {
+        let nf = n as f64;
+        let mu = self.lambda / 2;
+        let raw: Vec<f64> = (1..=mu)
+            .map(|i| ((self.lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln())
+            .collect();
+        let sum: f64 = raw.iter().sum();
+        let weights: Vec<f64> = raw.iter().map(|w| w / sum).collect();
+        let mueff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
+        let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
+        let cs = (mueff + 2.0) / (nf + mueff + 5.0);
+        let c1 = 2.0 / ((nf + 1.3).powi(2) + mueff);
+        let cmu = (1.0 - c1).min(2.0 * (mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
+        let damps = 1.0 + 2.0 * (((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + cs;
+        let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
+        Params {
+            mu,
+            weights,
+            mueff,
+            cc,
+            cs,
+            c1,
+            cmu,
+            damps,
+            chi_n,
+        }
+    }
+}
+
+/// `B` and `D` (square roots of the eigenvalues, floored) of a covariance.
+fn eigen(cov: &[f64], n: usize) -> (DMatrix<f64>, DVector<f64>) {
+    let c = DMatrix::from_row_slice(n, n, cov);
+    let e = SymmetricEigen::new(c);
+    let d = e.eigenvalues.map(|l| l.max(1e-30).sqrt());
+    (e.eigenvectors, d)
+}
+
+fn state_mut(state: &mut SolverState) -> &mut CmaState {
+    match &mut state.inner {
+        InnerState::Cmaes(s) => s,
+        _ => panic!("CMA-ES given a foreign state"),
+    }
+}
+
+impl Solver for CmaEs {
+    fn init(&self, bounds: &Bounds, direction: Direction, rng: &mut SearchRng) -> SolverState {
+        let n = bounds.dim();
+        let mut cov = vec![0.0; n * n];
+        for i in 0..n {
+            cov[i * n + i] = 1.0;
+        }
+        let mean = (0..n).map(|_| rng.uniform01()).collect();
+        SolverState {
+            progress: Progress {
+                generation: 0,
+                evaluations: 0,
+                best: None,
+            },
+            inner: InnerState::Cmaes(CmaState {
+                lower: bounds.lower().to_vec(),
+                upper: bounds.upper().to_vec(),
+                direction,
+                mean,
+                sigma: self.sigma0,
+                cov,
+                ps: vec![0.0; n],
+                pc: vec![0.0; n],
+                candidates: Vec::new(),
+                updates: 0,
+                pending: false,
+            }),
+        }
+    }
+
+    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+        let s = state_mut(state);
+        assert!(!s.pending, "ask called twice without tell");
+        let n = s.mean.len();
+        let (b, d) = eigen(&s.cov, n);
+        s.candidates.clear();
+        let mut z = DVector::zeros(n);
+        let mut out = Vec::with_capacity(self.lambda);
+        for _ in 0..self.lambda {
+            for zi in z.iter_mut() {
+                *zi = rng.sample(StandardNormal);
+            }
+            let y = &b * z.component_mul(&d);
+            let mut x = Vec::with_capacity(n);
+            for i in 0..n {
+                let u = (s.mean[i] + s.sigma * y[i]).clamp(0.0, 1.0);
+                s.candidates.push(u);
+                x.push(s.lower[i] + u * (s.upper[i] - s.lower[i]));
+            }
+            out.push(x);
+        }
+        s.pending = true;
+        out
+    }
+
+    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, _rng: &mut SearchRng) {
+        let SolverState { progress, inner } = state;
+        let InnerState::Cmaes(s) = inner else {
+            panic!("CMA-ES given a foreign state");
+        };
+        assert!(s.pending, "tell called without ask");
+        assert_eq!(
+            evaluations.len(),
+            self.lambda,
+            "one evaluation per candidate"
+        );
+        let n = s.mean.len();
+        let p = self.params(n);
+        let values: Vec<f64> = evaluations
+            .iter()
+            .map(|e| sanitize(e.value, s.direction))
+            .collect();
+        let mut order: Vec<usize> = (0..self.lambda).collect();
+        order.sort_by(|&a, &b| match s.direction {
+            Direction::Minimize => values[a].total_cmp(&values[b]),
+            Direction::Maximize => values[b].total_cmp(&values[a]),
+        });
+        // Real-space positions for the best-so-far.
+        let real: Vec<f64> = s
+            .candidates
+            .chunks(n)
+            .flat_map(|u| (0..n).map(move |i| (i, u[i])))
+            .map(|(i, u)| s.lower[i] + u * (s.upper[i] - s.lower[i]))
+            .collect();
+        update_progress(progress, s.direction, n, &real, evaluations);
+
+        let old = DVector::from_vec(s.mean.clone());
+        let ys: Vec<DVector<f64>> = order[..p.mu]
+            .iter()
+            .map(|&k| (DVector::from_row_slice(&s.candidates[k * n..(k + 1) * n]) - &old) / s.sigma)
+            .collect();
+        let mut yw = DVector::zeros(n);
+        for (w, y) in p.weights.iter().zip(&ys) {
+            yw += y * *w;
+        }
+        let mean = &old + &yw * s.sigma;
+        let (b, d) = eigen(&s.cov, n);
+        let inv_sqrt = &b * DMatrix::from_diagonal(&d.map(|x| 1.0 / x)) * b.transpose();
+        let mut ps = DVector::from_vec(s.ps.clone());
+        ps = ps * (1.0 - p.cs) + (&inv_sqrt * &yw) * (p.cs * (2.0 - p.cs) * p.mueff).sqrt();
+        let g = (s.updates + 1) as f64;
+        let norm_ps = ps.norm();
+        let hsig = norm_ps / (1.0 - (1.0 - p.cs).powf(2.0 * g)).sqrt() / p.chi_n
+            < 1.4 + 2.0 / (n as f64 + 1.0);
+        let hs = if hsig { 1.0 } else { 0.0 };
+        let mut pc = DVector::from_vec(s.pc.clone());
+        pc = pc * (1.0 - p.cc) + &yw * (hs * (p.cc * (2.0 - p.cc) * p.mueff).sqrt());
+        let c = DMatrix::from_row_slice(n, n, &s.cov);
+        let mut rank_mu = DMatrix::zeros(n, n);
+        for (w, y) in p.weights.iter().zip(&ys) {
+            rank_mu += (y * y.transpose()) * *w;
+        }
+        let new_c = &c * (1.0 - p.c1 - p.cmu)
+            + (&pc * pc.transpose() + &c * ((1.0 - hs) * p.cc * (2.0 - p.cc))) * p.c1
+            + rank_mu * p.cmu;
+        let new_c = (&new_c + new_c.transpose()) * 0.5;
+        let sigma = s.sigma * ((p.cs / p.damps) * (norm_ps / p.chi_n - 1.0)).exp();
+        let ok = new_c.iter().all(|v| v.is_finite()) && sigma.is_finite() && sigma > 0.0;
+        if ok {
+            for i in 0..n {
+                for j in 0..n {
+                    s.cov[i * n + j] = new_c[(i, j)];
+                }
+            }
+            // The box is [0, 1]^n: a step beyond its size is meaningless.
+            s.sigma = sigma.min(1.0);
+            s.ps = ps.iter().copied().collect();
+            s.pc = pc.iter().copied().collect();
+        }
+        s.mean = mean.iter().map(|m| m.clamp(0.0, 1.0)).collect();
+        s.updates += 1;
+        s.pending = false;
+    }
+
+    fn is_done(&self, state: &SolverState) -> bool {
+        state.progress.generation >= self.total_asks
+    }
+}

@@ -1,0 +1,95 @@
+//! Uniform random search: a context baseline, NOT from the paper. Every
+//! generation draws `n` positions uniformly in the box.
+
+use super::problem::{Bounds, Direction, Evaluation};
+use super::rules::Draws;
+use super::solver::{InnerState, Progress, Solver, SolverState};
+use super::swarm::update_progress;
+use crate::seed::SearchRng;
+use serde::{Deserialize, Serialize};
+
+/// The state of a random search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RandomState {
+    /// Lower corner.
+    pub lower: Vec<f64>,
+    /// Upper corner.
+    pub upper: Vec<f64>,
+    /// Minimise or maximise.
+    pub direction: Direction,
+    /// The positions of the last ask, flat.
+    pub positions: Vec<f64>,
+    /// Whether an ask awaits its tell.
+    pub pending: bool,
+}
+
+/// Uniform random search with `n` samples per generation.
+#[derive(Debug, Clone)]
+pub struct RandomSearch {
+    n: usize,
+    total_asks: usize,
+}
+
+impl RandomSearch {
+    /// `n` samples per generation, `total_asks` generations.
+    pub fn new(n: usize, total_asks: usize) -> Self {
+        RandomSearch { n, total_asks }
+    }
+}
+
+impl Solver for RandomSearch {
+    fn init(&self, bounds: &Bounds, direction: Direction, _rng: &mut SearchRng) -> SolverState {
+        SolverState {
+            progress: Progress {
+                generation: 0,
+                evaluations: 0,
+                best: None,
+            },
+            inner: InnerState::Random(RandomState {
+                lower: bounds.lower().to_vec(),
+                upper: bounds.upper().to_vec(),
+                direction,
+                positions: Vec::new(),
+                pending: false,
+            }),
+        }
+    }
+
+    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+        let InnerState::Random(s) = &mut state.inner else {
+            panic!("random search given a foreign state");
+        };
+        assert!(!s.pending, "ask called twice without tell");
+        let dim = s.lower.len();
+        s.positions.clear();
+        for _ in 0..self.n {
+            for d in 0..dim {
+                s.positions
+                    .push(s.lower[d] + rng.uniform01() * (s.upper[d] - s.lower[d]));
+            }
+        }
+        s.pending = true;
+        s.positions.chunks(dim).map(|c| c.to_vec()).collect()
+    }
+
+    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, _rng: &mut SearchRng) {
+        let SolverState { progress, inner } = state;
+        let InnerState::Random(s) = inner else {
+            panic!("random search given a foreign state");
+        };
+        assert!(s.pending, "tell called without ask");
+        assert_eq!(evaluations.len(), self.n, "one evaluation per position");
+        s.pending = false;
+        update_progress(
+            progress,
+            s.direction,
+            s.lower.len(),
+            &s.positions,
+            evaluations,
+        );
+    }
+
+    fn is_done(&self, state: &SolverState) -> bool {
+        state.progress.generation >= self.total_asks
+    }
+}

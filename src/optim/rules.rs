@@ -1,0 +1,193 @@
+//! The five velocity rules, each only its equation, as pure functions of the
+//! particle's vectors and a source of random numbers ([`Draws`]), so that a
+//! test can feed them a fixed stream and compare with a hand computation.
+//!
+//! Every rule is `v' = w v + s1 (a - x) + s2 (b - x)` with
+//!
+//! | rule | w | s1 | a | s2 | b |
+//! |---|---|---|---|---|---|
+//! | canonical, eq. (13) | 1 | rand(0,c1) | pbest | rand(0,c2) | lbest |
+//! | variant 1, eq. (15) | alpha | rand(0,c1) | pbest | rand(0,c2) | lbest |
+//! | variant 2, eq. (16) | 1 | rand(0,c1) | pbest | rand(0,c2) | gbest |
+//! | variant 3, eq. (17) | 0 | \|randn\| | pbest | \|randn\| | gbest |
+//! | NEPSO, eq. (18) | 0 | \|randn\| | gbest | \|randn\| | e_best |
+//!
+//! The random factors are drawn in a fixed order: per dimension `s1` then
+//! `s2` for each component; per particle `s1` then `s2` once.
+
+use super::config::RandomDraw;
+use crate::seed::SearchRng;
+use rand::Rng;
+use rand_distr::StandardNormal;
+
+/// A source of the two kinds of random numbers the rules use.
+pub trait Draws {
+    /// Uniform in [0, 1).
+    fn uniform01(&mut self) -> f64;
+    /// |N(0, 1)|.
+    fn abs_normal(&mut self) -> f64;
+}
+
+impl Draws for SearchRng {
+    #[inline]
+    fn uniform01(&mut self) -> f64 {
+        self.random::<f64>()
+    }
+    #[inline]
+    fn abs_normal(&mut self) -> f64 {
+        let z: f64 = self.sample(StandardNormal);
+        z.abs()
+    }
+}
+
+/// A fixed, cycling stream of numbers for tests: both `uniform01` and
+/// `abs_normal` return the next value of the list.
+#[derive(Debug, Clone)]
+pub struct FixedDraws {
+    values: Vec<f64>,
+    next: usize,
+}
+
+impl FixedDraws {
+    /// A stream that cycles through `values` (must be non-empty).
+    pub fn new(values: Vec<f64>) -> Self {
+        assert!(!values.is_empty(), "FixedDraws needs at least one value");
+        FixedDraws { values, next: 0 }
+    }
+    fn take(&mut self) -> f64 {
+        let v = self.values[self.next % self.values.len()];
+        self.next += 1;
+        v
+    }
+}
+
+impl Draws for FixedDraws {
+    fn uniform01(&mut self) -> f64 {
+        self.take()
+    }
+    fn abs_normal(&mut self) -> f64 {
+        self.take()
+    }
+}
+
+/// How the two random factors of a rule are drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Factors {
+    /// `phi1 = rand(0, c1)`, `phi2 = rand(0, c2)` (eqs. 13, 15, 16).
+    Uniform {
+        /// Upper end of phi1.
+        c1: f64,
+        /// Upper end of phi2.
+        c2: f64,
+    },
+    /// Both `|randn|` (eqs. 17, 18).
+    AbsNormal,
+}
+
+/// One rule in the common form `v' = inertia v + s1 (a - x) + s2 (b - x)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Update {
+    /// Weight of the old velocity (1, alpha, or 0).
+    pub inertia: f64,
+    /// How s1 and s2 are drawn.
+    pub factors: Factors,
+    /// Per dimension or per particle.
+    pub draw: RandomDraw,
+}
+
+impl Update {
+    /// Canonical PSO, eq. (13): call with `a = pbest`, `b = lbest`.
+    pub fn canonical(c1: f64, c2: f64, draw: RandomDraw) -> Self {
+        Update {
+            inertia: 1.0,
+            factors: Factors::Uniform { c1, c2 },
+            draw,
+        }
+    }
+    /// Variant 1, eq. (15): call with `a = pbest`, `b = lbest`.
+    pub fn variant1(c1: f64, c2: f64, alpha: f64, draw: RandomDraw) -> Self {
+        Update {
+            inertia: alpha,
+            factors: Factors::Uniform { c1, c2 },
+            draw,
+        }
+    }
+    /// Variant 2, eq. (16): call with `a = pbest`, `b = gbest`.
+    pub fn variant2(c1: f64, c2: f64, draw: RandomDraw) -> Self {
+        Self::canonical(c1, c2, draw)
+    }
+    /// Variant 3 (Gaussian swarm), eq. (17): `a = pbest`, `b = gbest`.
+    pub fn gaussian(draw: RandomDraw) -> Self {
+        Update {
+            inertia: 0.0,
+            factors: Factors::AbsNormal,
+            draw,
+        }
+    }
+    /// NEPSO, eq. (18): call with `a = gbest`, `b = e_best`.
+    pub fn nepso(draw: RandomDraw) -> Self {
+        Self::gaussian(draw)
+    }
+
+    #[inline]
+    fn pair<D: Draws>(&self, rng: &mut D) -> (f64, f64) {
+        match self.factors {
+            Factors::Uniform { c1, c2 } => {
+                let s1 = c1 * rng.uniform01();
+                let s2 = c2 * rng.uniform01();
+                (s1, s2)
+            }
+            Factors::AbsNormal => {
+                let s1 = rng.abs_normal();
+                let s2 = rng.abs_normal();
+                (s1, s2)
+            }
+        }
+    }
+
+    /// The new velocity of one particle, written into `v` (which holds the
+    /// old one on entry). All slices have the same length.
+    #[inline]
+    pub fn apply<D: Draws>(&self, v: &mut [f64], x: &[f64], a: &[f64], b: &[f64], rng: &mut D) {
+        debug_assert!(v.len() == x.len() && a.len() == x.len() && b.len() == x.len());
+        let w = self.inertia;
+        match self.draw {
+            RandomDraw::PerDimension => {
+                for d in 0..x.len() {
+                    let (s1, s2) = self.pair(rng);
+                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+                }
+            }
+            RandomDraw::PerParticle => {
+                let (s1, s2) = self.pair(rng);
+                for d in 0..x.len() {
+                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_draws_cycle() {
+        let mut f = FixedDraws::new(vec![0.1, 0.2]);
+        assert_eq!(f.uniform01(), 0.1);
+        assert_eq!(f.abs_normal(), 0.2);
+        assert_eq!(f.uniform01(), 0.1);
+    }
+
+    #[test]
+    fn abs_normal_is_non_negative() {
+        use rand::SeedableRng;
+        let mut r = SearchRng::seed_from_u64(3);
+        for _ in 0..1000 {
+            assert!(r.abs_normal() >= 0.0);
+            let u = r.uniform01();
+            assert!((0.0..1.0).contains(&u));
+        }
+    }
+}
