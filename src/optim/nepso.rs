@@ -150,52 +150,165 @@ impl Repository {
         }
     }
 
+    /// `base_t = sum_d q_d (x^t_d)^2` for every stored slot: the part of the
+    /// squared kernel distance that does not depend on the sample, computed
+    /// once per generation (and per bandwidth) instead of once per sample.
+    pub fn prepare(&self, q: &[f64], base: &mut Vec<f64>) {
+        let n = self.len;
+        base.clear();
+        base.resize(n, 0.0);
+        for (d, &qd) in q.iter().enumerate().take(self.dim) {
+            let col = &self.coords[d * self.capacity..d * self.capacity + n];
+            for (b, &c) in base.iter_mut().zip(col) {
+                *b += qd * c * c;
+            }
+        }
+    }
+
     /// The kernel-smoother estimate of eq. (22) at normalised position `x`,
     /// with the product Gaussian kernel `exp(-sum_d q_d (x_d - x^t_d)^2)`
     /// (the 1/sqrt(2 pi) factors cancel between numerator and denominator).
-    ///
-    /// The exponents are shifted by their maximum (the nearest entry gets
-    /// weight 1), so the ratio stays defined when every raw weight would
-    /// underflow: it then degrades to the value of the nearest entry (ties:
-    /// the average of the tied entries). `scratch` is reused (length M).
+    /// Allocates; the search uses [`Repository::estimate_many`].
     /// Returns `None` on an empty repository.
-    pub fn estimate(&self, x: &[f64], q: &[f64], scratch: &mut Vec<f64>) -> Option<f64> {
+    pub fn estimate(&self, x: &[f64], q: &[f64]) -> Option<f64> {
         if self.len == 0 {
             return None;
         }
+        let mut base = Vec::new();
+        self.prepare(q, &mut base);
+        let mut scratch = Vec::new();
+        let mut out = [0.0];
+        self.estimate_many(x, q, &base, &mut scratch, &mut out);
+        Some(out[0])
+    }
+
+    /// Eq. (22) at each of `samples.len() / dim` normalised positions
+    /// (sample-major), written to `out`. `base` comes from
+    /// [`Repository::prepare`] with the same `q`; `scratch` is reused.
+    ///
+    /// The exponent of entry t is `-(base_t - sum_d 2 q_d x_d x^t_d)`, i.e.
+    /// the squared distance less the constant `sum_d q_d x_d^2`, which
+    /// cancels in the ratio. The exponents are then shifted by their
+    /// maximum (the nearest entry gets weight exactly 1), so the ratio stays
+    /// defined when every raw weight would underflow (far samples, small h):
+    /// it degrades to the value of the nearest entry (the average of tied
+    /// entries). The repository never holds a non-finite value, so the
+    /// estimate is finite unless values near f64::MAX overflow the sum; then
+    /// the nearest entry's value is returned. Must not be called empty.
+    pub fn estimate_many(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above); same
+            // code and same bits as the portable copy (see below).
+            unsafe { self.estimate_many_avx512(samples, q, base, scratch, out) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above). The AVX2
+            // copy runs the same Rust code; Rust never fuses or reorders
+            // floating-point operations, so both copies give identical bits.
+            unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) };
+            return;
+        }
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
+    /// [`Repository::estimate_many`] compiled with AVX-512F enabled.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn estimate_many_avx512(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
+    /// [`Repository::estimate_many`] compiled with AVX2 enabled.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn estimate_many_avx2(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
+    #[inline(always)]
+    fn estimate_many_impl(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        // 32 entries = four independent AVX-512 (eight AVX2) accumulators,
+        // enough to hide the latency of the subtraction chain over d.
+        const B: usize = 32;
         let n = self.len;
+        let dim = self.dim;
+        let cap = self.capacity;
+        let k = samples.len() / dim;
+        debug_assert!(n > 0 && base.len() == n && out.len() == k);
         scratch.clear();
-        scratch.resize(n, 0.0);
-        // Squared scaled distances, dimension by dimension over contiguous
-        // entries (slots 0..len are exactly the used ones, in any order).
-        for d in 0..self.dim {
-            let col = &self.coords[d * self.capacity..d * self.capacity + n];
-            let xd = x[d];
-            let qd = q[d];
-            for (acc, &c) in scratch.iter_mut().zip(col) {
-                let diff = c - xd;
-                *acc += qd * diff * diff;
+        scratch.resize(n + dim, 0.0);
+        let (e, coef) = scratch.split_at_mut(n);
+        let values = &self.values[..n];
+        for (s, o) in samples.chunks_exact(dim).zip(out.iter_mut()) {
+            for d in 0..dim {
+                coef[d] = 2.0 * q[d] * s[d];
             }
-        }
-        let min = scratch.iter().copied().fold(f64::INFINITY, f64::min);
-        let mut num = 0.0;
-        let mut den = 0.0;
-        for (&e, &r) in scratch.iter().zip(&self.values[..n]) {
-            let w = (min - e).exp();
-            num += w * r;
-            den += w;
-        }
-        let g = num / den;
-        if g.is_finite() {
-            Some(g)
-        } else {
-            // Only reachable when values near f64::MAX overflow the sum:
-            // fall back to the nearest entry's value.
-            let s = scratch
-                .iter()
-                .position(|&e| e == min)
-                .expect("min is one of the entries");
-            Some(self.values[s])
+            // e_t = base_t - sum_d coef_d c_td, in blocks of B entries so
+            // the partial sums stay in registers across the dimensions.
+            let full = n / B * B;
+            for t0 in (0..full).step_by(B) {
+                let mut acc = [0.0; B];
+                acc.copy_from_slice(&base[t0..t0 + B]);
+                for (d, &a) in coef.iter().enumerate() {
+                    let col = &self.coords[d * cap + t0..d * cap + t0 + B];
+                    for j in 0..B {
+                        acc[j] -= a * col[j];
+                    }
+                }
+                e[t0..t0 + B].copy_from_slice(&acc);
+            }
+            for t in full..n {
+                let mut acc = base[t];
+                for (d, &a) in coef.iter().enumerate() {
+                    acc -= a * self.coords[d * cap + t];
+                }
+                e[t] = acc;
+            }
+            let min = min_of(e);
+            // Weights w_t = exp(min - e_t) in (0, 1], then the ratio.
+            for ei in e.iter_mut() {
+                *ei = exp_nonpositive(min - *ei);
+            }
+            let (num, den) = weighted_sums(e, values);
+            let g = num / den;
+            *o = if g.is_finite() {
+                g
+            } else {
+                // w == 1 marks the nearest entry.
+                let t = e.iter().position(|&w| w == 1.0).unwrap_or(0);
+                values[t]
+            };
         }
     }
 
@@ -231,7 +344,8 @@ impl Repository {
     /// The estimated best position, eqs. (19)–(21): draw `k` samples, estimate
     /// each with eq. (22), keep the best by `direction` (first on ties).
     /// Writes the normalised position into `best`; returns its estimate, or
-    /// `None` on an empty repository. `sample` and `scratch` are reused.
+    /// `None` on an empty repository. `buf` holds the reused buffers; `base`
+    /// must come from [`Repository::prepare`] with the same `q`.
     #[allow(clippy::too_many_arguments)]
     pub fn estimated_best<D: Draws>(
         &self,
@@ -239,26 +353,124 @@ impl Repository {
         domain: Sampling,
         direction: Direction,
         q: &[f64],
+        base: &[f64],
         rng: &mut D,
-        sample: &mut [f64],
+        buf: &mut KernelBuffers,
         best: &mut [f64],
-        scratch: &mut Vec<f64>,
     ) -> Option<f64> {
-        if self.len == 0 {
+        if self.len == 0 || k == 0 {
             return None;
         }
-        let mut best_value = direction.worst();
-        let mut have = false;
-        for _ in 0..k {
-            self.sample(domain, q, rng, sample);
-            let g = self.estimate(sample, q, scratch)?;
-            if !have || direction.better(g, best_value) {
-                best_value = g;
-                best.copy_from_slice(sample);
-                have = true;
+        let dim = self.dim;
+        buf.samples.clear();
+        buf.samples.resize(k * dim, 0.0);
+        for s in buf.samples.chunks_exact_mut(dim) {
+            self.sample(domain, q, rng, s);
+        }
+        buf.estimates.clear();
+        buf.estimates.resize(k, 0.0);
+        self.estimate_many(&buf.samples, q, base, &mut buf.weights, &mut buf.estimates);
+        let mut j = 0;
+        for i in 1..k {
+            if direction.better(buf.estimates[i], buf.estimates[j]) {
+                j = i;
             }
         }
-        Some(best_value)
+        best.copy_from_slice(&buf.samples[j * dim..(j + 1) * dim]);
+        Some(buf.estimates[j])
+    }
+}
+
+/// Reused buffers of [`Repository::estimated_best`].
+#[derive(Debug, Clone, Default)]
+pub struct KernelBuffers {
+    /// K samples, sample-major.
+    pub samples: Vec<f64>,
+    /// Their estimates.
+    pub estimates: Vec<f64>,
+    /// Per-entry exponents, then weights.
+    pub weights: Vec<f64>,
+}
+
+/// Minimum of a non-empty slice without NaN, four lanes at a time (the
+/// minimum does not depend on the order, so this equals a plain fold).
+#[inline(always)]
+fn min_of(e: &[f64]) -> f64 {
+    let mut m = [f64::INFINITY; 4];
+    let mut chunks = e.chunks_exact(4);
+    for c in &mut chunks {
+        for j in 0..4 {
+            m[j] = if c[j] < m[j] { c[j] } else { m[j] };
+        }
+    }
+    let mut r = m[0].min(m[1]).min(m[2].min(m[3]));
+    for &x in chunks.remainder() {
+        r = r.min(x);
+    }
+    r
+}
+
+/// `(sum w_t r_t, sum w_t)` with four partial sums in a fixed order, so the
+/// result is the same whatever vector width the compiler uses.
+#[inline(always)]
+fn weighted_sums(w: &[f64], r: &[f64]) -> (f64, f64) {
+    let mut num = [0.0; 4];
+    let mut den = [0.0; 4];
+    let mut wc = w.chunks_exact(4);
+    let mut rc = r.chunks_exact(4);
+    for (a, b) in (&mut wc).zip(&mut rc) {
+        for j in 0..4 {
+            num[j] += a[j] * b[j];
+            den[j] += a[j];
+        }
+    }
+    let mut n = (num[0] + num[1]) + (num[2] + num[3]);
+    let mut d = (den[0] + den[1]) + (den[2] + den[3]);
+    for (a, b) in wc.remainder().iter().zip(rc.remainder()) {
+        n += a * b;
+        d += a;
+    }
+    (n, d)
+}
+
+/// `exp(x)` for `x <= 0`, branch-free so the weight loop vectorises:
+/// Cody–Waite reduction `x = k ln 2 + r`, |r| <= ln 2 / 2, a degree-12 Taylor
+/// polynomial (truncation below 2e-16 relative), and `2^k` built from its
+/// bits. Results below `exp(-708)` (about 3e-308) are flushed to 0: such a
+/// weight is negligible next to the nearest entry's weight of 1. Pure IEEE
+/// operations, so the value is the same on every platform.
+#[inline(always)]
+pub fn exp_nonpositive(x: f64) -> f64 {
+    const LOG2E: f64 = std::f64::consts::LOG2_E;
+    // fdlibm's split of ln 2: LN2_HI has 32 trailing zero bits, so k * LN2_HI
+    // is exact for |k| < 2^20.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    // 1.5 * 2^52: adding it rounds to an integer held in the low bits.
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let xc = if x < -708.0 { -708.0 } else { x };
+    let t = xc * LOG2E + MAGIC;
+    let k = t - MAGIC;
+    let r = (xc - k * LN2_HI) - k * LN2_LO;
+    let mut p = 1.0 / 479_001_600.0;
+    p = p * r + 1.0 / 39_916_800.0;
+    p = p * r + 1.0 / 3_628_800.0;
+    p = p * r + 1.0 / 362_880.0;
+    p = p * r + 1.0 / 40_320.0;
+    p = p * r + 1.0 / 5_040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // k + 1023 into the exponent field: the low bits of t hold k.
+    let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
+    if x < -708.0 {
+        0.0
+    } else {
+        p * scale
     }
 }
 

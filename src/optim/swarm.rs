@@ -6,7 +6,7 @@
 use super::config::{
     BoundHandling, EBest, InitialVelocity, SwarmOptions, Topology, VelocityClamp, WhenFull,
 };
-use super::nepso::Repository;
+use super::nepso::{KernelBuffers, Repository};
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::{Draws, Update};
 use super::solver::{BestSoFar, InnerState, Progress, Solver, SolverState};
@@ -54,8 +54,9 @@ pub enum Rule {
 /// equal), kept only to avoid allocating in every generation.
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
-    pub(crate) kernel: Vec<f64>,
+    pub(crate) kernel: KernelBuffers,
     pub(crate) q: Vec<f64>,
+    pub(crate) base: Vec<f64>,
     pub(crate) sample: Vec<f64>,
     pub(crate) ebest_norm: Vec<f64>,
     pub(crate) ebest: Vec<f64>,
@@ -313,6 +314,7 @@ impl SwarmSolver {
             }
             if !s.switched && !repo.is_empty() {
                 repo.kernel_coefficients(o.bandwidth, o.bandwidth_h, &mut scratch.q);
+                repo.prepare(&scratch.q, &mut scratch.base);
                 nepso_k = Some(k);
             }
         }
@@ -338,10 +340,10 @@ impl SwarmSolver {
                             o.sampling,
                             s.direction,
                             &scratch.q,
+                            &scratch.base,
                             rng,
-                            &mut scratch.sample,
-                            &mut scratch.ebest_norm,
                             &mut scratch.kernel,
+                            &mut scratch.ebest_norm,
                         )
                         .is_some();
                     for d in 0..dim {

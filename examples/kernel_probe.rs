@@ -1,0 +1,64 @@
+//! Probe (not a benchmark of record): time of the eq. (22) kernel alone.
+use nepso::optim::config::Bandwidth;
+use nepso::optim::nepso::{exp_nonpositive, Repository};
+use rand::{Rng, SeedableRng};
+fn cpu() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: valid timespec pointer, supported clock.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+fn main() {
+    let mut rng = nepso::seed::SearchRng::seed_from_u64(1);
+    let mut repo = Repository::new(10, 300);
+    for _ in 0..300 {
+        let x: Vec<f64> = (0..10).map(|_| rng.random()).collect();
+        repo.push(&x, rng.random::<f64>() * 100.0);
+    }
+    let mut q = Vec::new();
+    repo.kernel_coefficients(Bandwidth::Fixed, 0.1, &mut q);
+    let mut base = Vec::new();
+    repo.prepare(&q, &mut base);
+    let samples: Vec<f64> = (0..100).map(|_| rng.random()).collect();
+    let mut scratch = Vec::new();
+    let mut out = vec![0.0; 10];
+    let reps = 20000;
+    let t = cpu();
+    let mut sink = 0.0;
+    for _ in 0..reps {
+        repo.estimate_many(&samples, &q, &base, &mut scratch, &mut out);
+        sink += out[0];
+    }
+    let dt = (cpu() - t) / reps as f64;
+    println!(
+        "estimate_many K=10, M=300, d=10: {:.2} us ({sink})",
+        dt * 1e6
+    );
+    let xs: Vec<f64> = (0..3000).map(|i| -(i as f64) * 0.1).collect();
+    let mut ys = vec![0.0; 3000];
+    let t = cpu();
+    for _ in 0..reps {
+        for (y, &x) in ys.iter_mut().zip(&xs) {
+            *y = exp_nonpositive(x);
+        }
+        sink += ys[7];
+    }
+    println!(
+        "3000 exp_nonpositive: {:.2} us",
+        (cpu() - t) / reps as f64 * 1e6
+    );
+    let t = cpu();
+    for _ in 0..reps {
+        for (y, &x) in ys.iter_mut().zip(&xs) {
+            *y = x.exp();
+        }
+        sink += ys[7];
+    }
+    println!(
+        "3000 f64::exp: {:.2} us {sink}",
+        (cpu() - t) / reps as f64 * 1e6
+    );
+}
