@@ -1,0 +1,491 @@
+//! NEPSO's parts (Section 4): the experience repository (the last M
+//! evaluations, FIFO), the Gaussian kernel smoother of eq. (22), the
+//! bandwidth rules, and the estimated best position of eqs. (19)–(21).
+//!
+//! Everything works on coordinates normalised to [0, 1] per dimension, so
+//! one bandwidth means the same fraction of the range in every dimension.
+//!
+//! Storage is dimension-major (`coords[d * capacity + slot]`) so the inner
+//! distance loop runs over contiguous entries and vectorises.
+
+use super::config::{Bandwidth, Sampling};
+use super::problem::Direction;
+use super::rules::Draws;
+use serde::{Deserialize, Serialize};
+
+/// The experience repository: positions (normalised) and finite values of
+/// the last `capacity` evaluations. Oldest entries are overwritten first.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Repository {
+    dim: usize,
+    capacity: usize,
+    len: usize,
+    /// Slot the next entry is written to (the oldest one once full).
+    head: usize,
+    /// Dimension-major coordinates, `dim * capacity`.
+    coords: Vec<f64>,
+    /// Values, `capacity`; only the first `len` slots (in slot order) are used.
+    values: Vec<f64>,
+}
+
+impl Repository {
+    /// An empty repository for `dim`-dimensional positions.
+    pub fn new(dim: usize, capacity: usize) -> Self {
+        assert!(
+            dim > 0 && capacity > 0,
+            "repository needs dim, capacity >= 1"
+        );
+        Repository {
+            dim,
+            capacity,
+            len: 0,
+            head: 0,
+            coords: vec![0.0; dim * capacity],
+            values: vec![0.0; capacity],
+        }
+    }
+
+    /// Number of stored entries.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether nothing is stored.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The maximum size M.
+    #[inline]
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Whether `len == M`.
+    #[inline]
+    pub fn is_full(&self) -> bool {
+        self.len == self.capacity
+    }
+
+    /// Dimension.
+    #[inline]
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Add an entry (normalised position, value). A non-finite value is
+    /// refused (returns `false`): it would turn eq. (22) into NaN.
+    pub fn push(&mut self, x_norm: &[f64], value: f64) -> bool {
+        debug_assert_eq!(x_norm.len(), self.dim);
+        if !value.is_finite() || x_norm.iter().any(|c| !c.is_finite()) {
+            return false;
+        }
+        let slot = self.head;
+        for (d, &c) in x_norm.iter().enumerate() {
+            self.coords[d * self.capacity + slot] = c;
+        }
+        self.values[slot] = value;
+        self.head = (self.head + 1) % self.capacity;
+        if self.len < self.capacity {
+            self.len += 1;
+        }
+        true
+    }
+
+    /// Slot of the `i`-th oldest entry.
+    #[inline]
+    fn slot(&self, i: usize) -> usize {
+        if self.len < self.capacity {
+            i
+        } else {
+            (self.head + i) % self.capacity
+        }
+    }
+
+    /// The entries, oldest first: (normalised position, value).
+    pub fn entries(&self) -> Vec<(Vec<f64>, f64)> {
+        (0..self.len)
+            .map(|i| {
+                let s = self.slot(i);
+                let x = (0..self.dim)
+                    .map(|d| self.coords[d * self.capacity + s])
+                    .collect();
+                (x, self.values[s])
+            })
+            .collect()
+    }
+
+    /// Coordinate `d` of the entry in storage slot `s` (slot order, not age).
+    #[inline]
+    fn coord(&self, d: usize, s: usize) -> f64 {
+        self.coords[d * self.capacity + s]
+    }
+
+    /// Per-dimension kernel coefficients `q_d = 1 / (2 h_d^2)` for a rule.
+    /// Data-driven rules use the standard deviation of the stored
+    /// coordinates; a bandwidth is never below `1e-6` of the range.
+    pub fn kernel_coefficients(&self, rule: Bandwidth, fixed_h: f64, q: &mut Vec<f64>) {
+        q.clear();
+        let n = self.len.max(1) as f64;
+        let dimf = self.dim as f64;
+        for d in 0..self.dim {
+            let h = match rule {
+                Bandwidth::Fixed => fixed_h,
+                Bandwidth::Scott | Bandwidth::Silverman => {
+                    let col = &self.coords[d * self.capacity..d * self.capacity + self.len];
+                    let mean = col.iter().sum::<f64>() / n;
+                    let var = col.iter().map(|c| (c - mean) * (c - mean)).sum::<f64>() / n;
+                    let base = var.sqrt() * n.powf(-1.0 / (dimf + 4.0));
+                    if rule == Bandwidth::Scott {
+                        base
+                    } else {
+                        base * (4.0 / (dimf + 2.0)).powf(1.0 / (dimf + 4.0))
+                    }
+                }
+            };
+            let h = h.max(1e-6);
+            q.push(1.0 / (2.0 * h * h));
+        }
+    }
+
+    /// `base_t = sum_d q_d (x^t_d)^2` for every stored slot: the part of the
+    /// squared kernel distance that does not depend on the sample, computed
+    /// once per generation (and per bandwidth) instead of once per sample.
+    pub fn prepare(&self, q: &[f64], base: &mut Vec<f64>) {
+        let n = self.len;
+        base.clear();
+        base.resize(n, 0.0);
+        for (d, &qd) in q.iter().enumerate().take(self.dim) {
+            let col = &self.coords[d * self.capacity..d * self.capacity + n];
+            for (b, &c) in base.iter_mut().zip(col) {
+                *b += qd * c * c;
+            }
+        }
+    }
+
+    /// The kernel-smoother estimate of eq. (22) at normalised position `x`,
+    /// with the product Gaussian kernel `exp(-sum_d q_d (x_d - x^t_d)^2)`
+    /// (the 1/sqrt(2 pi) factors cancel between numerator and denominator).
+    /// Allocates; the search uses [`Repository::estimate_many`].
+    /// Returns `None` on an empty repository.
+    pub fn estimate(&self, x: &[f64], q: &[f64]) -> Option<f64> {
+        if self.len == 0 {
+            return None;
+        }
+        let mut base = Vec::new();
+        self.prepare(q, &mut base);
+        let mut scratch = Vec::new();
+        let mut out = [0.0];
+        self.estimate_many(x, q, &base, &mut scratch, &mut out);
+        Some(out[0])
+    }
+
+    /// Eq. (22) at each of `samples.len() / dim` normalised positions
+    /// (sample-major), written to `out`. `base` comes from
+    /// [`Repository::prepare`] with the same `q`; `scratch` is reused.
+    ///
+    /// The exponent of entry t is `-(base_t - sum_d 2 q_d x_d x^t_d)`, i.e.
+    /// the squared distance less the constant `sum_d q_d x_d^2`, which
+    /// cancels in the ratio. The exponents are then shifted by their
+    /// maximum (the nearest entry gets weight exactly 1), so the ratio stays
+    /// defined when every raw weight would underflow (far samples, small h):
+    /// it degrades to the value of the nearest entry (the average of tied
+    /// entries). The repository never holds a non-finite value, so the
+    /// estimate is finite unless values near f64::MAX overflow the sum; then
+    /// the nearest entry's value is returned. Must not be called empty.
+    pub fn estimate_many(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above); same
+            // code and same bits as the portable copy (see below).
+            unsafe { self.estimate_many_avx512(samples, q, base, scratch, out) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above). The AVX2
+            // copy runs the same Rust code; Rust never fuses or reorders
+            // floating-point operations, so both copies give identical bits.
+            unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) };
+            return;
+        }
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
+    /// [`Repository::estimate_many`] compiled with AVX-512F enabled.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn estimate_many_avx512(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
+    /// [`Repository::estimate_many`] compiled with AVX2 enabled.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn estimate_many_avx2(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
+    #[inline(always)]
+    fn estimate_many_impl(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        // 32 entries = four independent AVX-512 (eight AVX2) accumulators,
+        // enough to hide the latency of the subtraction chain over d.
+        const B: usize = 32;
+        let n = self.len;
+        let dim = self.dim;
+        let cap = self.capacity;
+        let k = samples.len() / dim;
+        debug_assert!(n > 0 && base.len() == n && out.len() == k);
+        scratch.clear();
+        scratch.resize(n + dim, 0.0);
+        let (e, coef) = scratch.split_at_mut(n);
+        let values = &self.values[..n];
+        for (s, o) in samples.chunks_exact(dim).zip(out.iter_mut()) {
+            for d in 0..dim {
+                coef[d] = 2.0 * q[d] * s[d];
+            }
+            // e_t = base_t - sum_d coef_d c_td, in blocks of B entries so
+            // the partial sums stay in registers across the dimensions.
+            let full = n / B * B;
+            for t0 in (0..full).step_by(B) {
+                let mut acc = [0.0; B];
+                acc.copy_from_slice(&base[t0..t0 + B]);
+                for (d, &a) in coef.iter().enumerate() {
+                    let col = &self.coords[d * cap + t0..d * cap + t0 + B];
+                    for j in 0..B {
+                        acc[j] -= a * col[j];
+                    }
+                }
+                e[t0..t0 + B].copy_from_slice(&acc);
+            }
+            for t in full..n {
+                let mut acc = base[t];
+                for (d, &a) in coef.iter().enumerate() {
+                    acc -= a * self.coords[d * cap + t];
+                }
+                e[t] = acc;
+            }
+            let min = min_of(e);
+            // Weights w_t = exp(min - e_t) in (0, 1], then the ratio.
+            for ei in e.iter_mut() {
+                *ei = exp_nonpositive(min - *ei);
+            }
+            let (num, den) = weighted_sums(e, values);
+            let g = num / den;
+            *o = if g.is_finite() {
+                g
+            } else {
+                // w == 1 marks the nearest entry.
+                let t = e.iter().position(|&w| w == 1.0).unwrap_or(0);
+                values[t]
+            };
+        }
+    }
+
+    /// Draw one sample of eq. (19), in normalised coordinates, into `out`.
+    pub fn sample<D: Draws>(&self, domain: Sampling, q: &[f64], rng: &mut D, out: &mut [f64]) {
+        match domain {
+            Sampling::Uniform => {
+                for o in out.iter_mut() {
+                    *o = rng.uniform01();
+                }
+            }
+            Sampling::AroundEntries => {
+                let s = ((rng.uniform01() * self.len as f64) as usize).min(self.len - 1);
+                for (d, o) in out.iter_mut().enumerate() {
+                    // h_d = 1 / sqrt(2 q_d); Gaussian noise of that scale.
+                    let h = (0.5 / q[d]).sqrt();
+                    let sign = if rng.uniform01() < 0.5 { -1.0 } else { 1.0 };
+                    let z = sign * rng.abs_normal();
+                    *o = (self.coord(d, s) + h * z).clamp(0.0, 1.0);
+                }
+            }
+            Sampling::BoundingBox => {
+                for (d, o) in out.iter_mut().enumerate() {
+                    let col = &self.coords[d * self.capacity..d * self.capacity + self.len];
+                    let lo = col.iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = col.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    *o = lo + rng.uniform01() * (hi - lo);
+                }
+            }
+        }
+    }
+
+    /// The estimated best position, eqs. (19)–(21): draw `k` samples, estimate
+    /// each with eq. (22), keep the best by `direction` (first on ties).
+    /// Writes the normalised position into `best`; returns its estimate, or
+    /// `None` on an empty repository. `buf` holds the reused buffers; `base`
+    /// must come from [`Repository::prepare`] with the same `q`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn estimated_best<D: Draws>(
+        &self,
+        k: usize,
+        domain: Sampling,
+        direction: Direction,
+        q: &[f64],
+        base: &[f64],
+        rng: &mut D,
+        buf: &mut KernelBuffers,
+        best: &mut [f64],
+    ) -> Option<f64> {
+        if self.len == 0 || k == 0 {
+            return None;
+        }
+        let dim = self.dim;
+        buf.samples.clear();
+        buf.samples.resize(k * dim, 0.0);
+        for s in buf.samples.chunks_exact_mut(dim) {
+            self.sample(domain, q, rng, s);
+        }
+        buf.estimates.clear();
+        buf.estimates.resize(k, 0.0);
+        self.estimate_many(&buf.samples, q, base, &mut buf.weights, &mut buf.estimates);
+        let mut j = 0;
+        for i in 1..k {
+            if direction.better(buf.estimates[i], buf.estimates[j]) {
+                j = i;
+            }
+        }
+        best.copy_from_slice(&buf.samples[j * dim..(j + 1) * dim]);
+        Some(buf.estimates[j])
+    }
+}
+
+/// Reused buffers of [`Repository::estimated_best`].
+#[derive(Debug, Clone, Default)]
+pub struct KernelBuffers {
+    /// K samples, sample-major.
+    pub samples: Vec<f64>,
+    /// Their estimates.
+    pub estimates: Vec<f64>,
+    /// Per-entry exponents, then weights.
+    pub weights: Vec<f64>,
+}
+
+/// Minimum of a non-empty slice without NaN, four lanes at a time (the
+/// minimum does not depend on the order, so this equals a plain fold).
+#[inline(always)]
+fn min_of(e: &[f64]) -> f64 {
+    let mut m = [f64::INFINITY; 4];
+    let mut chunks = e.chunks_exact(4);
+    for c in &mut chunks {
+        for j in 0..4 {
+            m[j] = if c[j] < m[j] { c[j] } else { m[j] };
+        }
+    }
+    let mut r = m[0].min(m[1]).min(m[2].min(m[3]));
+    for &x in chunks.remainder() {
+        r = r.min(x);
+    }
+    r
+}
+
+/// `(sum w_t r_t, sum w_t)` with four partial sums in a fixed order, so the
+/// result is the same whatever vector width the compiler uses.
+#[inline(always)]
+fn weighted_sums(w: &[f64], r: &[f64]) -> (f64, f64) {
+    let mut num = [0.0; 4];
+    let mut den = [0.0; 4];
+    let mut wc = w.chunks_exact(4);
+    let mut rc = r.chunks_exact(4);
+    for (a, b) in (&mut wc).zip(&mut rc) {
+        for j in 0..4 {
+            num[j] += a[j] * b[j];
+            den[j] += a[j];
+        }
+    }
+    let mut n = (num[0] + num[1]) + (num[2] + num[3]);
+    let mut d = (den[0] + den[1]) + (den[2] + den[3]);
+    for (a, b) in wc.remainder().iter().zip(rc.remainder()) {
+        n += a * b;
+        d += a;
+    }
+    (n, d)
+}
+
+/// `exp(x)` for `x <= 0`, branch-free so the weight loop vectorises:
+/// Cody–Waite reduction `x = k ln 2 + r`, |r| <= ln 2 / 2, a degree-12 Taylor
+/// polynomial (truncation below 2e-16 relative), and `2^k` built from its
+/// bits. Results below `exp(-708)` (about 3e-308) are flushed to 0: such a
+/// weight is negligible next to the nearest entry's weight of 1. Pure IEEE
+/// operations, so the value is the same on every platform.
+#[inline(always)]
+pub fn exp_nonpositive(x: f64) -> f64 {
+    const LOG2E: f64 = std::f64::consts::LOG2_E;
+    // fdlibm's split of ln 2: LN2_HI has 32 trailing zero bits, so k * LN2_HI
+    // is exact for |k| < 2^20.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    // 1.5 * 2^52: adding it rounds to an integer held in the low bits.
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let xc = if x < -708.0 { -708.0 } else { x };
+    let t = xc * LOG2E + MAGIC;
+    let k = t - MAGIC;
+    let r = (xc - k * LN2_HI) - k * LN2_LO;
+    let mut p = 1.0 / 479_001_600.0;
+    p = p * r + 1.0 / 39_916_800.0;
+    p = p * r + 1.0 / 3_628_800.0;
+    p = p * r + 1.0 / 362_880.0;
+    p = p * r + 1.0 / 40_320.0;
+    p = p * r + 1.0 / 5_040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // k + 1023 into the exponent field: the low bits of t hold k.
+    let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
+    if x < -708.0 {
+        0.0
+    } else {
+        p * scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn push_refuses_non_finite() {
+        let mut r = Repository::new(2, 3);
+        assert!(!r.push(&[0.1, 0.2], f64::NAN));
+        assert!(!r.push(&[0.1, 0.2], f64::INFINITY));
+        assert!(!r.push(&[f64::NAN, 0.2], 1.0));
+        assert!(r.is_empty());
+        assert!(r.push(&[0.1, 0.2], 1.0));
+        assert_eq!(r.len(), 1);
+    }
+}
