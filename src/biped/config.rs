@@ -1,0 +1,212 @@
+//! The `[biped]` scenario table. Every field has a documented default, so
+//! an empty table is a complete configuration.
+
+use super::fitness::FitnessConfig;
+use super::model::ModelConfig;
+use crate::cpg::{CpgConfig, Tau1Range};
+use serde::{Deserialize, Serialize};
+
+/// Which ODE stepper advances the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Stepper {
+    /// `dWorldStep`: exact LCP, deterministic.
+    #[default]
+    World,
+    /// `dWorldQuickStep` with `quick_iterations` (<= 8 for determinism).
+    Quick,
+}
+
+/// PD control of eq. 8, read as `tau = kp (theta_t - theta) - kv dtheta`
+/// (kv >= 0 damps; the paper prints `+ kv dtheta` with its sign open),
+/// clamped to `[-torque_limit, torque_limit]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControlConfig {
+    /// Position gain (N m / rad).
+    pub kp: f64,
+    /// Velocity gain (N m s / rad), a damping.
+    pub kv: f64,
+    /// Torque limit (N m).
+    pub torque_limit: f64,
+}
+
+impl Default for ControlConfig {
+    fn default() -> Self {
+        ControlConfig {
+            kp: 20.0,
+            kv: 0.1,
+            torque_limit: 3.0,
+        }
+    }
+}
+
+/// Simulation settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// Physics step (s); the CPG is integrated with the same step.
+    pub dt: f64,
+    /// Stepper.
+    pub stepper: Stepper,
+    /// QuickStep iterations (1..=8: more draws from ODE's global RNG).
+    pub quick_iterations: u32,
+    /// Gravity magnitude along −y (m/s²).
+    pub gravity: f64,
+    /// World ERP.
+    pub erp: f64,
+    /// World CFM.
+    pub cfm: f64,
+    /// Contact friction coefficient.
+    pub mu: f64,
+    /// Contact soft ERP.
+    pub soft_erp: f64,
+    /// Contact soft CFM.
+    pub soft_cfm: f64,
+    /// Contact points per geom pair.
+    pub max_contacts: usize,
+    /// T_pre: episode length (s).
+    pub t_pre: f64,
+    /// y_stable: the torso (waist centre) must stay above this height (m).
+    pub y_stable: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 0.001,
+            stepper: Stepper::World,
+            quick_iterations: 8,
+            gravity: 9.81,
+            erp: 0.2,
+            cfm: 1e-5,
+            mu: 1.0,
+            soft_erp: 0.2,
+            soft_cfm: 1e-4,
+            max_contacts: 4,
+            t_pre: 10.0,
+            y_stable: 0.27,
+        }
+    }
+}
+
+/// Everything a scenario says about the robot, its simulation, the CPG
+/// mapping and the fitness (`[biped]` table, with sub-tables `cpg`,
+/// `model`, `control`, `sim`, `fitness`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BipedConfig {
+    /// The tau1 search range: `paper` (0.02–0.8) or `narrow` (0.04–0.2).
+    pub tau1_range: Tau1Range,
+    /// Oscillator constants and the output mapping.
+    pub cpg: CpgConfig,
+    /// Geometry and masses (Table 1).
+    pub model: ModelConfig,
+    /// PD control (eq. 8).
+    pub control: ControlConfig,
+    /// Simulation.
+    pub sim: SimConfig,
+    /// Weights of eqs. 27–28.
+    pub fitness: FitnessConfig,
+    /// Run each evaluation in a child process (`crate::sandbox::isolated`);
+    /// `false` runs in-process (faster, but an ODE abort ends the process).
+    pub isolate: bool,
+}
+
+impl Default for BipedConfig {
+    fn default() -> Self {
+        BipedConfig {
+            tau1_range: Tau1Range::default(),
+            cpg: CpgConfig::default(),
+            model: ModelConfig::default(),
+            control: ControlConfig::default(),
+            sim: SimConfig::default(),
+            fitness: FitnessConfig::default(),
+            isolate: true,
+        }
+    }
+}
+
+impl BipedConfig {
+    /// Check every value; the error names the first bad field.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        self.model.validate()?;
+        let s = &self.sim;
+        let positive = [
+            ("sim.dt", s.dt),
+            ("sim.gravity", s.gravity),
+            ("sim.t_pre", s.t_pre),
+            ("cpg.constants.tau2_ratio", self.cpg.constants.tau2_ratio),
+        ];
+        for (n, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((n.into(), format!("{v} must be finite and > 0")));
+            }
+        }
+        let non_negative = [
+            ("control.kp", self.control.kp),
+            ("control.kv", self.control.kv),
+            ("control.torque_limit", self.control.torque_limit),
+            ("sim.mu", s.mu),
+            ("sim.cfm", s.cfm),
+            ("sim.soft_cfm", s.soft_cfm),
+            ("cpg.constants.beta", self.cpg.constants.beta),
+            ("cpg.constants.omega", self.cpg.constants.omega),
+            ("cpg.h_c_scale", self.cpg.h_c_scale),
+        ];
+        for (n, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err((n.into(), format!("{v} must be finite and >= 0")));
+            }
+        }
+        for (n, v) in [("sim.erp", s.erp), ("sim.soft_erp", s.soft_erp)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err((n.into(), format!("{v} must lie in [0, 1]")));
+            }
+        }
+        if s.dt > 0.01 {
+            return Err(("sim.dt".into(), format!("{} s is too coarse (<= 0.01)", s.dt)));
+        }
+        if s.stepper == Stepper::Quick && !(1..=8).contains(&s.quick_iterations) {
+            return Err((
+                "sim.quick_iterations".into(),
+                format!(
+                    "{} must lie in 1..=8 (more iterations draw from ODE's global RNG: not reproducible)",
+                    s.quick_iterations
+                ),
+            ));
+        }
+        if !(1..=64).contains(&s.max_contacts) {
+            return Err(("sim.max_contacts".into(), "must lie in 1..=64".into()));
+        }
+        if !(s.y_stable.is_finite() && s.y_stable < self.model.torso_height()) {
+            return Err((
+                "sim.y_stable".into(),
+                format!(
+                    "{} must be below the standing torso height {}",
+                    s.y_stable,
+                    self.model.torso_height()
+                ),
+            ));
+        }
+        if !self.cpg.initial_x.is_finite() {
+            return Err(("cpg.initial_x".into(), "must be finite".into()));
+        }
+        let f = &self.fitness;
+        for (n, v) in [
+            ("fitness.w1", f.w1),
+            ("fitness.w2", f.w2),
+            ("fitness.w3", f.w3),
+            ("fitness.w4", f.w4),
+            ("fitness.w5", f.w5),
+            ("fitness.w6", f.w6),
+            ("fitness.c_add", f.c_add),
+            ("fitness.failure_fitness", f.failure_fitness),
+        ] {
+            if !v.is_finite() {
+                return Err((n.into(), "must be finite".into()));
+            }
+        }
+        Ok(())
+    }
+}

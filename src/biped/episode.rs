@@ -1,0 +1,151 @@
+//! One episode: the CPG drives the PD controllers for up to T_pre seconds;
+//! the torso and feet are measured after every step.
+//!
+//! Per step k (time t_k = k dt): targets from the CPG state at t_k; joint
+//! angles and rates read; PD torques (eq. 8) clamped and added; one physics
+//! step; the CPG advanced to t_{k+1}; the torso height checked. The episode
+//! ends at T_pre or at the first step whose torso centre is below y_stable
+//! (a fall: T_f is that step's time).
+
+use super::config::{BipedConfig, Stepper};
+use super::fitness::Measurements;
+use super::model::{body, Robot, WorldSettings};
+use super::trajectory::{Trajectory, TrajectoryRow};
+use crate::cpg::{CpgNetwork, CpgParams};
+use crate::ode::SurfaceParams;
+use serde::{Deserialize, Serialize};
+
+/// Why an episode produced no measurements.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+pub enum EpisodeError {
+    /// ODE rejected the model or a torque (a wrapper [`crate::ode::OdeError`]).
+    #[error("ODE rejected the model: {0}")]
+    Rejected(String),
+    /// The simulation diverged (a wrapper [`crate::ode::StepError`]).
+    #[error("simulation diverged at t = {time} s: {reason}")]
+    Diverged {
+        /// Simulated time of the failing step.
+        time: f64,
+        /// The wrapper's message.
+        reason: String,
+    },
+    /// The CPG produced a non-finite target.
+    #[error("CPG target not finite at t = {0} s")]
+    CpgNotFinite(f64),
+}
+
+impl EpisodeError {
+    /// A short tag for Evaluation labels.
+    pub fn tag(&self) -> &'static str {
+        match self {
+            EpisodeError::Rejected(_) => "failed:rejected",
+            EpisodeError::Diverged { .. } => "failed:diverged",
+            EpisodeError::CpgNotFinite(_) => "failed:cpg",
+        }
+    }
+}
+
+/// World settings from the configuration.
+pub fn world_settings(cfg: &BipedConfig) -> WorldSettings {
+    let s = &cfg.sim;
+    WorldSettings {
+        gravity: s.gravity,
+        erp: s.erp,
+        cfm: s.cfm,
+        surface: SurfaceParams {
+            mu: s.mu,
+            soft_erp: Some(s.soft_erp),
+            soft_cfm: Some(s.soft_cfm),
+            bounce: None,
+            max_contacts: s.max_contacts,
+        },
+    }
+}
+
+/// PD torque of eq. 8 with damping and the limit.
+#[inline]
+pub fn pd_torque(kp: f64, kv: f64, limit: f64, target: f64, angle: f64, rate: f64) -> f64 {
+    (kp * (target - angle) - kv * rate).clamp(-limit, limit)
+}
+
+/// Run one episode; `traj`, if given, receives a row every step.
+pub fn run_episode(
+    cfg: &BipedConfig,
+    p: &CpgParams,
+    mut traj: Option<&mut Trajectory>,
+) -> Result<Measurements, EpisodeError> {
+    let spec = cfg.model.spec();
+    let mut robot = Robot::build(&spec, &world_settings(cfg))
+        .map_err(|e| EpisodeError::Rejected(e.to_string()))?;
+    let mut net = CpgNetwork::new(cfg.cpg, *p);
+    let dt = cfg.sim.dt;
+    let steps = (cfg.sim.t_pre / dt).round() as u64;
+    let c = &cfg.control;
+    let pos = |r: &Robot, b: usize| r.world.position(r.bodies[b]);
+    let torso0 = pos(&robot, body::WAIST);
+    let lf0 = pos(&robot, body::L_FOOT);
+    let rf0 = pos(&robot, body::R_FOOT);
+    let mut s_max = (lf0[0] - rf0[0]).abs();
+    let mut t_f = 0.0;
+    let mut stayed_up = true;
+    if let Some(t) = traj.as_deref_mut() {
+        let (a, _) = robot.dof_state();
+        t.push(TrajectoryRow::capture(&robot, 0.0, a, net.targets(), 0));
+    }
+    for k in 0..steps {
+        let targets = net.targets();
+        if targets.iter().any(|v| !v.is_finite()) {
+            return Err(EpisodeError::CpgNotFinite(k as f64 * dt));
+        }
+        let (angles, rates) = robot.dof_state();
+        let mut torques = [0.0; 10];
+        for i in 0..10 {
+            torques[i] = pd_torque(c.kp, c.kv, c.torque_limit, targets[i], angles[i], rates[i]);
+        }
+        robot
+            .apply_torques(&torques)
+            .map_err(|e| EpisodeError::Rejected(e.to_string()))?;
+        let stepped = match cfg.sim.stepper {
+            Stepper::World => robot.world.step(dt),
+            Stepper::Quick => robot.world.quick_step(dt, cfg.sim.quick_iterations),
+        };
+        let time = (k + 1) as f64 * dt;
+        stepped.map_err(|e| EpisodeError::Diverged {
+            time,
+            reason: e.to_string(),
+        })?;
+        net.step(dt);
+        let torso = pos(&robot, body::WAIST);
+        let lf = pos(&robot, body::L_FOOT);
+        let rf = pos(&robot, body::R_FOOT);
+        if let Some(t) = traj.as_deref_mut() {
+            let (a, _) = robot.dof_state();
+            t.push(TrajectoryRow::capture(
+                &robot,
+                time,
+                a,
+                net.targets(),
+                robot.world.contact_count(),
+            ));
+        }
+        if torso[1] < cfg.sim.y_stable {
+            stayed_up = false;
+            t_f = time;
+            break;
+        }
+        s_max = s_max.max((lf[0] - rf[0]).abs());
+        t_f = time;
+    }
+    let torso = pos(&robot, body::WAIST);
+    let lf = pos(&robot, body::L_FOOT);
+    let rf = pos(&robot, body::R_FOOT);
+    Ok(Measurements {
+        torso_x: torso[0] - torso0[0],
+        left_foot_x: lf[0] - lf0[0],
+        right_foot_x: rf[0] - rf0[0],
+        torso_z: torso[2] - torso0[2],
+        s_max,
+        t_f,
+        stayed_up,
+    })
+}
