@@ -1,13 +1,36 @@
-//! `nepso evaluate` and `nepso render`.
-//! STUB: the biped work replaces this file; the names are the contract.
+//! `nepso evaluate` (one parameter vector through one episode) and
+//! `nepso render` (a trajectory CSV into a gait picture).
 
-use std::path::PathBuf;
+use crate::biped::{render, BipedConfig, BipedProblem, Trajectory};
+use crate::cpg::ParamSpace;
+use anyhow::Context;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `nepso evaluate`.
 #[derive(Debug, clap::Args)]
 pub struct EvaluateArgs {
-    /// A parameter file (TOML or CSV of named parameters).
+    /// A parameter file: TOML with a `[params]` table of named values (and
+    /// optionally a `[biped]` table), or CSV (a header of names and one row
+    /// of values, or `name,value` rows).
     pub params: PathBuf,
+    /// A biped configuration TOML (a `[biped]` table, or the bare fields);
+    /// replaces the `[biped]` table of the parameter file.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Write the trajectory (time, torso and feet positions, joint anchors,
+    /// angles and targets, contact count) as CSV.
+    #[arg(long)]
+    pub trajectory: Option<PathBuf>,
+    /// Keep every N-th step in the trajectory CSV.
+    #[arg(long, default_value_t = 10)]
+    pub every: usize,
+    /// Also draw the gait to `<PICTURE>.svg` and `<PICTURE>.png`.
+    #[arg(long)]
+    pub picture: Option<PathBuf>,
+    /// Evaluate parameters that lie outside their ranges (e.g. the paper's
+    /// Table 12) instead of refusing them.
+    #[arg(long)]
+    pub unchecked: bool,
 }
 
 /// Arguments of `nepso render`.
@@ -15,14 +38,180 @@ pub struct EvaluateArgs {
 pub struct RenderArgs {
     /// A trajectory CSV written by `nepso evaluate --trajectory`.
     pub trajectory: PathBuf,
+    /// Output base name (default: the CSV's path without `.csv`, plus
+    /// `-gait`); `.svg` and `.png` are written.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Biped configuration TOML whose model (sole size) the picture uses.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Picture title.
+    #[arg(long)]
+    pub title: Option<String>,
+}
+
+/// Parse a biped configuration: a `[biped]` table or the bare fields.
+pub fn parse_config(text: &str) -> anyhow::Result<BipedConfig> {
+    let v: toml::Table = toml::from_str(text)?;
+    let t = match v.get("biped") {
+        Some(toml::Value::Table(t)) => t.clone(),
+        Some(_) => anyhow::bail!("`biped` must be a table"),
+        None => v,
+    };
+    Ok(toml::Value::Table(t).try_into()?)
+}
+
+/// A parameter file: the vector in [`ParamSpace`] order and the biped
+/// configuration it carries (if any).
+pub fn read_params(path: &Path, space_for: impl Fn(&BipedConfig) -> ParamSpace) -> anyhow::Result<(Vec<(String, f64)>, Option<BipedConfig>)> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let _ = &space_for;
+    let is_csv = path.extension().and_then(|e| e.to_str()) == Some("csv");
+    if is_csv {
+        let mut rd = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes());
+        let recs: Vec<csv::StringRecord> = rd.records().collect::<Result<_, _>>()?;
+        let mut out = Vec::new();
+        let two_col = recs.iter().all(|r| r.len() == 2) && recs.len() > 2;
+        if two_col {
+            for r in &recs {
+                if r[0].eq_ignore_ascii_case("name") {
+                    continue;
+                }
+                out.push((r[0].to_string(), r[1].parse::<f64>().with_context(|| format!("value of `{}`", &r[0]))?));
+            }
+        } else {
+            anyhow::ensure!(recs.len() >= 2, "a CSV needs a header row of names and a row of values");
+            for (n, v) in recs[0].iter().zip(recs[1].iter()) {
+                out.push((n.to_string(), v.parse::<f64>().with_context(|| format!("value of `{n}`"))?));
+            }
+        }
+        return Ok((out, None));
+    }
+    let v: toml::Table = toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+    for k in v.keys() {
+        anyhow::ensure!(k == "params" || k == "biped", "unknown top-level key `{k}` (expected `params` and optionally `biped`)");
+    }
+    let cfg = match v.get("biped") {
+        Some(b) => Some(b.clone().try_into::<BipedConfig>().context("the [biped] table")?),
+        None => None,
+    };
+    let params = v
+        .get("params")
+        .and_then(|p| p.as_table())
+        .context("no [params] table")?;
+    let mut out = Vec::new();
+    for (k, val) in params {
+        let x = val
+            .as_float()
+            .or_else(|| val.as_integer().map(|i| i as f64))
+            .with_context(|| format!("parameter `{k}` is not a number"))?;
+        out.push((k.clone(), x));
+    }
+    Ok((out, cfg))
+}
+
+/// Order named values as the space wants them; every name must be known
+/// and every component given.
+pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<Vec<f64>> {
+    let mut x = vec![f64::NAN; space.specs().len()];
+    for (n, v) in named {
+        let i = space
+            .index(n)
+            .with_context(|| format!("unknown parameter `{n}` (known: {})", space.names().join(", ")))?;
+        anyhow::ensure!(x[i].is_nan(), "parameter `{n}` given twice");
+        x[i] = *v;
+    }
+    if let Some(i) = x.iter().position(|v| v.is_nan()) {
+        anyhow::bail!("parameter `{}` missing", space.specs()[i].name);
+    }
+    Ok(x)
 }
 
 /// Run `nepso evaluate`.
-pub fn evaluate(_args: &EvaluateArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
+    let (named, file_cfg) = read_params(&args.params, |c| ParamSpace::new(c.tau1_range))?;
+    let cfg = match &args.config {
+        Some(p) => parse_config(&std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?)?,
+        None => file_cfg.unwrap_or_default(),
+    };
+    let problem = BipedProblem::new(cfg)?;
+    let x = to_vector(problem.space(), &named)?;
+    if let Err(msg) = problem.space().check(&x) {
+        if args.unchecked {
+            println!("warning: {msg} (evaluated anyway: --unchecked)");
+        } else {
+            anyhow::bail!("{msg}; pass --unchecked to evaluate it anyway");
+        }
+    }
+    let mut traj = Trajectory::default();
+    let want_traj = args.trajectory.is_some() || args.picture.is_some();
+    let t0 = std::time::Instant::now();
+    let o = problem.outcome_in_process(&x, want_traj.then_some(&mut traj));
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(m) = &o.measurements {
+        println!("torso_x      {:.6} m", m.torso_x);
+        println!("left_foot_x  {:.6} m", m.left_foot_x);
+        println!("right_foot_x {:.6} m", m.right_foot_x);
+        println!("torso_z      {:.6} m", m.torso_z);
+        println!("s_max        {:.6} m", m.s_max);
+        println!("t_f          {:.3} s", m.t_f);
+        println!("stayed_up    {}", m.stayed_up);
+    }
+    if let Some(e) = &o.error {
+        println!("failure      {e}");
+    }
+    println!("branch       {}", o.tag);
+    println!("fitness      {:?}", o.value);
+    println!("wall time    {wall:.3} s");
+    if let Some(p) = &args.trajectory {
+        let f = std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
+        traj.write_csv(std::io::BufWriter::new(f), args.every)?;
+        println!("trajectory   {}", p.display());
+    }
+    if let Some(p) = &args.picture {
+        let title = format!(
+            "{}: {} fitness {:.3}",
+            args.params.file_name().and_then(|s| s.to_str()).unwrap_or("gait"),
+            o.tag,
+            o.value
+        );
+        render::render_gait(&traj, &problem.config().model, p, &title)?;
+        println!("picture      {}.svg / .png", p.display());
+    }
+    Ok(())
 }
 
 /// Run `nepso render`.
-pub fn render(_args: &RenderArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
+    let f = std::fs::File::open(&args.trajectory)
+        .with_context(|| format!("opening {}", args.trajectory.display()))?;
+    let traj = Trajectory::read_csv(std::io::BufReader::new(f))?;
+    let cfg = match &args.config {
+        Some(p) => parse_config(&std::fs::read_to_string(p)?)?,
+        None => BipedConfig::default(),
+    };
+    let base = match &args.out {
+        Some(p) => p.clone(),
+        None => {
+            let stem = args
+                .trajectory
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("trajectory");
+            args.trajectory.with_file_name(format!("{stem}-gait"))
+        }
+    };
+    let title = args.title.clone().unwrap_or_else(|| {
+        args.trajectory
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("gait")
+            .to_string()
+    });
+    render::render_gait(&traj, &cfg.model, &base, &title)?;
+    println!("wrote {}.svg and {}.png", base.display(), base.display());
+    Ok(())
 }
