@@ -108,7 +108,7 @@ fn main() -> anyhow::Result<()> {
                 improved = true;
             }
         }
-        sigma = if improved { (sigma * 1.2f64).min(0.3) } else { (sigma * 0.85f64).max(0.005) };
+        sigma = if improved { (sigma * 1.3f64).min(0.3) } else { (sigma * 0.93f64).max(0.01) };
         eprintln!("gen {g}: best {bv} {btag:?} sigma {sigma:.4} {:?}", t0.elapsed());
     }
     let names = prob.parameter_names();

@@ -127,8 +127,10 @@ impl CpgNetwork {
         self.center = rk4_step(&self.center, k, tau1, self.p.center_c, 0.0, 0.0, h);
         for (i, s) in self.joints.iter_mut().enumerate() {
             let jp = &self.p.joints[i % 5];
-            // Right leg: gamma -> 1 - gamma, i.e. the two inputs exchanged.
-            let g = if i < 5 { jp.gamma } else { 1.0 - jp.gamma };
+            let g = jp.gamma;
+            // Right leg: gamma -> 1 - gamma, done by exchanging the centre's
+            // two neurons (bit-exact, unlike computing 1 - (1 - gamma)).
+            let (a, b) = if i < 5 { (a, b) } else { (b, a) };
             let g1 = hc * g * a + hc * (1.0 - g) * b;
             let g2 = hc * g * b + hc * (1.0 - g) * a;
             *s = rk4_step(s, k, tau1, jp.c, g1, g2, h);

@@ -143,15 +143,25 @@ pub fn measure_free(
     };
     let n = (duration / h).round() as usize;
     let settle = n / 2;
+    let three_q = n - n / 4;
+    // Peak-to-peak in the third and the last quarter: a damped oscillation
+    // shrinks between them, a limit cycle does not.
+    let (mut lo3, mut hi3) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut prev = s.p1() - s.p2();
     let mut crossings = Vec::new();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..n {
         s = rk4_step(&s, k, tau1, c, 0.0, 0.0, h);
         let y = s.p1() - s.p2();
-        if i >= settle {
+        if i >= settle && i < three_q {
+            lo3 = lo3.min(y);
+            hi3 = hi3.max(y);
+        }
+        if i >= three_q {
             lo = lo.min(y);
             hi = hi.max(y);
+        }
+        if i >= settle {
             if prev <= 0.0 && y > 0.0 {
                 // Linear interpolation of the crossing time.
                 let t = (i as f64 + prev / (prev - y)) * h;
@@ -160,7 +170,7 @@ pub fn measure_free(
         }
         prev = y;
     }
-    if crossings.len() < 3 || hi - lo <= 1e-9 {
+    if crossings.len() < 3 || hi - lo <= 1e-9 || hi - lo < 0.99 * (hi3 - lo3) {
         return None;
     }
     let periods = crossings.len() - 1;
