@@ -1,2 +1,53 @@
-//! The `nepso` command line. STUB: the experiment work replaces this file.
-fn main() {}
+//! The `nepso` command line: run the paper's experiments from scenario
+//! files, resume, shard and merge them, and evaluate single gaits.
+
+use clap::{Parser, Subcommand};
+use nepso::cli;
+
+/// Reproduction of Kim, Lee & Lee: CPG parameter search for a biped robot
+/// with nonparametric-estimation-based PSO (NEPSO).
+///
+/// Start with `nepso reproduce --quick` (every experiment, small), or
+/// `nepso run scenarios/quick/table6-rosenbrock.toml`. Outputs go to
+/// results/<scenario name>/ (curves.csv, summary.csv, convergence.svg/png).
+#[derive(Debug, Parser)]
+#[command(name = "nepso", version, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scenario (or a slice of it) and write its outputs.
+    Run(cli::run::RunArgs),
+    /// Join the output folders of slices into the files one run writes.
+    Merge(cli::merge::MergeArgs),
+    /// Run every scenario of scenarios/quick/ (--quick) or scenarios/.
+    Reproduce(cli::reproduce::ReproduceArgs),
+    /// List the scenario files.
+    Scenarios(cli::inspect::ScenariosArgs),
+    /// Validate scenario files without running them.
+    Check(cli::inspect::CheckArgs),
+    /// Evaluate one CPG parameter vector on the biped.
+    Evaluate(cli::evaluate::EvaluateArgs),
+    /// Draw a trajectory written by `nepso evaluate`.
+    Render(cli::evaluate::RenderArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(a) => cli::run::run(a),
+        Command::Merge(a) => cli::merge::merge(a),
+        Command::Reproduce(a) => cli::reproduce::reproduce(a),
+        Command::Scenarios(a) => cli::inspect::scenarios(a),
+        Command::Check(a) => cli::inspect::check(a),
+        Command::Evaluate(a) => cli::evaluate::evaluate(a),
+        Command::Render(a) => cli::evaluate::render(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}

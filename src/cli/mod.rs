@@ -2,3 +2,7 @@
 //! arguments and dispatches here).
 
 pub mod evaluate;
+pub mod inspect;
+pub mod merge;
+pub mod reproduce;
+pub mod run;

@@ -1,0 +1,73 @@
+//! `nepso reproduce`: every scenario of `scenarios/quick/` or `scenarios/`.
+
+use super::inspect::toml_files;
+use super::run::default_out;
+use crate::experiment::{self, outputs, Experiment, LoadedScenario, RunOptions, RunOutcome};
+use anyhow::Result;
+use std::path::PathBuf;
+
+/// Arguments of `nepso reproduce`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReproduceArgs {
+    /// Run the small scenarios of `<dir>/quick/` (minutes on 2 cores) instead
+    /// of the full ones of `<dir>/`.
+    #[arg(long)]
+    pub quick: bool,
+    /// The scenario folder.
+    #[arg(long, default_value = "scenarios")]
+    pub dir: PathBuf,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Discard earlier results instead of resuming them.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress display.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Leave `mean_time_us` empty.
+    #[arg(long)]
+    pub no_timing: bool,
+}
+
+/// Run `nepso reproduce`.
+pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
+    experiment::install_interrupt_handler();
+    let dir = if args.quick {
+        args.dir.join("quick")
+    } else {
+        args.dir.clone()
+    };
+    let files = toml_files(&dir)?;
+    if files.is_empty() {
+        anyhow::bail!("no scenario (*.toml) in {}", dir.display());
+    }
+    // Validate everything before running anything.
+    let mut exps = Vec::new();
+    for f in &files {
+        exps.push(Experiment::build(LoadedScenario::load(f)?)?);
+    }
+    let mut tables = String::new();
+    for (exp, file) in exps.iter().zip(&files) {
+        let opts = RunOptions {
+            out: default_out(&exp.loaded),
+            threads: args.threads,
+            resume: !args.force,
+            force: args.force,
+            selection: Default::default(),
+            quiet: args.quiet,
+            timing: !args.no_timing,
+            generation_delay: None,
+        };
+        eprintln!("== {} -> {}", file.display(), opts.out.display());
+        match experiment::run(exp, &opts)? {
+            RunOutcome::Complete(summary) => {
+                tables.push_str(&outputs::format_table(&summary));
+                tables.push('\n');
+            }
+            other => return super::run::report(exp, &opts, file, other),
+        }
+    }
+    println!("\n{tables}");
+    Ok(())
+}

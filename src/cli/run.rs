@@ -1,0 +1,108 @@
+//! `nepso run`: one scenario, or a slice of it.
+
+use crate::experiment::{
+    self, outputs, parse_runs, parse_shard, Experiment, LoadedScenario, RunOptions, RunOutcome,
+    Selection,
+};
+use anyhow::Result;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// Arguments of `nepso run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// The scenario file (TOML), e.g. scenarios/quick/table6-rosenbrock.toml.
+    pub scenario: PathBuf,
+    /// Output folder [default: results/<experiment.name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads for the (method, run) jobs and the evaluations
+    /// [default: all cores]. The CSVs do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Continue an interrupted run from the checkpoints and records in the
+    /// output folder (refused if the scenario's content changed).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Discard whatever the output folder holds and start over.
+    #[arg(long)]
+    pub force: bool,
+    /// Run only runs A..B (half-open) of every method, e.g. 0..10.
+    #[arg(long, value_name = "A..B", value_parser = parse_runs, conflicts_with = "shard")]
+    pub runs: Option<Selection>,
+    /// Run only shard i of n (0-based) of the (method, run) jobs, taken round
+    /// robin; join the shards' folders with `nepso merge`.
+    #[arg(long, value_name = "i/n", value_parser = parse_shard)]
+    pub shard: Option<Selection>,
+    /// No progress display (it is also off when stderr is not a terminal).
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Leave `mean_time_us` empty (the only wall-clock, non-reproducible
+    /// number), so that summary.csv is byte-stable.
+    #[arg(long)]
+    pub no_timing: bool,
+    /// Test hook: sleep this many milliseconds after every generation.
+    #[arg(long, hide = true)]
+    pub generation_delay_ms: Option<u64>,
+}
+
+/// The default output folder of a scenario.
+pub fn default_out(loaded: &LoadedScenario) -> PathBuf {
+    Path::new("results").join(&loaded.scenario.experiment.name)
+}
+
+/// Run `nepso run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    experiment::install_interrupt_handler();
+    let loaded = LoadedScenario::load(&args.scenario)?;
+    let out = args.out.clone().unwrap_or_else(|| default_out(&loaded));
+    let exp = Experiment::build(loaded)?;
+    let opts = RunOptions {
+        out,
+        threads: args.threads,
+        resume: args.resume,
+        force: args.force,
+        selection: args.runs.or(args.shard).unwrap_or_default(),
+        quiet: args.quiet,
+        timing: !args.no_timing,
+        generation_delay: args.generation_delay_ms.map(Duration::from_millis),
+    };
+    let outcome = experiment::run(&exp, &opts)?;
+    report(&exp, &opts, &args.scenario, outcome)
+}
+
+/// Print what a run ended with; an interrupted run is an error exit.
+pub fn report(
+    exp: &Experiment,
+    opts: &RunOptions,
+    scenario: &Path,
+    outcome: RunOutcome,
+) -> Result<()> {
+    let out = opts.out.display();
+    match outcome {
+        RunOutcome::Complete(summary) => {
+            if !opts.quiet {
+                print!("{}", outputs::format_table(&summary));
+            }
+            eprintln!("wrote {out}/ (curves.csv, summary.csv, convergence.svg/.png)");
+            Ok(())
+        }
+        RunOutcome::SliceDone { finished, total } => {
+            eprintln!(
+                "{} of {} done; {finished} of {total} jobs of `{}` are in {out}. \
+                 Join the slices with: nepso merge OUT {out} OTHER_SLICE...",
+                opts.selection,
+                exp.scenario().experiment.name,
+                exp.scenario().experiment.name,
+            );
+            Ok(())
+        }
+        RunOutcome::Interrupted { finished, total } => {
+            anyhow::bail!(
+                "interrupted: {finished} of {total} jobs finished, the others checkpointed in {out}/. \
+                 Resume with: nepso run {} --out {out} --resume",
+                scenario.display()
+            )
+        }
+    }
+}

@@ -1,0 +1,377 @@
+//! The files a finished scenario leaves: `curves.csv`, `summary.csv`, the
+//! convergence figure, and for the biped `best-params.csv` and the best
+//! gaits. Everything is assembled from the run records in a fixed order
+//! (methods as in the scenario, then runs), so the bytes do not depend on
+//! how many threads or machines produced the records.
+
+use super::setup::Experiment;
+use super::store::{self, OutDir, RunRecord};
+use crate::optim::Direction;
+use anyhow::{bail, Context, Result};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One method's line of `summary.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryRow {
+    /// Method label.
+    pub method: String,
+    /// Number of runs.
+    pub runs: usize,
+    /// Mean of the runs' final best values.
+    pub mean_best: f64,
+    /// Sample standard deviation (n - 1); `None` for a single run.
+    pub std_best: Option<f64>,
+    /// Median.
+    pub median_best: f64,
+    /// Smallest.
+    pub min_best: f64,
+    /// Largest.
+    pub max_best: f64,
+    /// Mean wall-clock time per run (µs), when timing is on.
+    pub mean_time_us: Option<f64>,
+    /// The paper's value, when the scenario gives one.
+    pub paper_value: Option<f64>,
+    /// The paper's time per run (µs), when given.
+    pub paper_time_us: Option<f64>,
+}
+
+/// The summary of a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Scenario name.
+    pub name: String,
+    /// Where the paper's values come from.
+    pub paper_source: Option<String>,
+    /// Whether lower or higher values are better.
+    pub direction: Direction,
+    /// One row per method.
+    pub rows: Vec<SummaryRow>,
+}
+
+/// The records of every job of `exp` in `out`, in output order. Errors if
+/// one is missing or belongs to another scenario.
+pub fn load_records(exp: &Experiment, out: &OutDir) -> Result<Vec<RunRecord>> {
+    let mut records = Vec::new();
+    let mut missing = Vec::new();
+    for job in exp.all_jobs() {
+        let path = out.record_path(job);
+        match store::load::<RunRecord>(&path)? {
+            Some(r) => {
+                if r.scenario_hash != exp.hash || r.method_index != job.method || r.run != job.run {
+                    bail!("{} belongs to another scenario or job", path.display());
+                }
+                records.push(r);
+            }
+            None => missing.push(job.stem()),
+        }
+    }
+    if !missing.is_empty() {
+        bail!(
+            "{} is missing {} job record(s): {}",
+            out.root.display(),
+            missing.len(),
+            missing.join(", ")
+        );
+    }
+    Ok(records)
+}
+
+/// Write every output of a finished scenario into `dir`.
+pub fn write_all(
+    exp: &Experiment,
+    records: &[RunRecord],
+    dir: &Path,
+    timing: bool,
+) -> Result<Summary> {
+    let biped = exp.problem.biped();
+    store::write_atomic(
+        &dir.join("curves.csv"),
+        curves_csv(records, biped.is_some()).as_bytes(),
+    )?;
+    let summary = summarise(exp, records, timing);
+    store::write_atomic(&dir.join("summary.csv"), summary_csv(&summary).as_bytes())?;
+    let series = mean_curves(exp, records);
+    let direction = exp.problem.as_problem().direction();
+    let title = match &exp.scenario().paper {
+        Some(p) => format!("{} (cf. {})", exp.scenario().experiment.name, p.source),
+        None => exp.scenario().experiment.name.clone(),
+    };
+    let y_label = match direction {
+        Direction::Minimize => "mean best fitness (lower is better)",
+        Direction::Maximize => "mean best fitness (higher is better)",
+    };
+    crate::plot::convergence(&dir.join("convergence"), &title, y_label, &series)
+        .context("drawing the convergence figure")?;
+    if let Some(b) = biped {
+        let best = best_per_method(exp, records, direction);
+        store::write_atomic(
+            &dir.join("best-params.csv"),
+            best_params_csv(&b.parameter_names(), &best).as_bytes(),
+        )?;
+        for rec in best.iter().flatten() {
+            if let Some(bs) = &rec.best {
+                b.write_gait(&bs.position, dir, &slug(&rec.method))
+                    .with_context(|| format!("writing the best gait of {}", rec.method))?;
+            }
+        }
+    }
+    Ok(summary)
+}
+
+/// A file-name-safe form of a method label (`Canonical PSO` -> `canonical-pso`).
+pub fn slug(name: &str) -> String {
+    let mut s = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            s.push(c.to_ascii_lowercase());
+        } else if !s.ends_with('-') {
+            s.push('-');
+        }
+    }
+    s.trim_matches('-').to_string()
+}
+
+/// A CSV field: quoted when it holds a comma, a quote or a newline.
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+/// `curves.csv`: one row per (method, run, generation), best so far.
+pub fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
+    let mut s = String::from("method,run,generation,evaluations,best_fitness");
+    s.push_str(if with_branch { ",branch\n" } else { "\n" });
+    for r in records {
+        let m = field(&r.method);
+        for row in &r.curve {
+            // `{}` of f64 is the shortest string that parses back to the same
+            // value: byte-stable and lossless.
+            let _ = write!(
+                s,
+                "{m},{},{},{},{}",
+                r.run, row.generation, row.evaluations, row.best_fitness
+            );
+            if with_branch {
+                s.push(',');
+                s.push_str(&field(row.branch.as_deref().unwrap_or("")));
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+fn final_best(r: &RunRecord) -> f64 {
+    r.curve.last().map(|c| c.best_fitness).unwrap_or(f64::NAN)
+}
+
+/// The per-method statistics of the final best values.
+pub fn summarise(exp: &Experiment, records: &[RunRecord], timing: bool) -> Summary {
+    let paper = exp.scenario().paper.as_ref();
+    let rows = exp
+        .scenario()
+        .methods
+        .iter()
+        .enumerate()
+        .map(|(mi, m)| {
+            let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
+            let mut v: Vec<f64> = mine.iter().map(|r| final_best(r)).collect();
+            let n = v.len();
+            let mean = v.iter().sum::<f64>() / n as f64;
+            let std = (n > 1).then(|| {
+                (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
+            });
+            v.sort_by(f64::total_cmp);
+            let median = if n % 2 == 1 {
+                v[n / 2]
+            } else {
+                (v[n / 2 - 1] + v[n / 2]) / 2.0
+            };
+            let pv = paper.and_then(|p| p.values.get(&m.name));
+            SummaryRow {
+                method: m.name.clone(),
+                runs: n,
+                mean_best: mean,
+                std_best: std,
+                median_best: median,
+                min_best: v[0],
+                max_best: v[n - 1],
+                mean_time_us: timing
+                    .then(|| mine.iter().map(|r| r.elapsed_us as f64).sum::<f64>() / n as f64),
+                paper_value: pv.and_then(|p| p.value),
+                paper_time_us: pv.and_then(|p| p.time_us),
+            }
+        })
+        .collect();
+    Summary {
+        name: exp.scenario().experiment.name.clone(),
+        paper_source: paper.map(|p| p.source.clone()),
+        direction: exp.problem.as_problem().direction(),
+        rows,
+    }
+}
+
+/// `summary.csv`.
+pub fn summary_csv(summary: &Summary) -> String {
+    let with_paper = summary.paper_source.is_some();
+    let mut s =
+        String::from("method,runs,mean_best,std_best,median_best,min_best,max_best,mean_time_us");
+    s.push_str(if with_paper {
+        ",paper_value,paper_time_us\n"
+    } else {
+        "\n"
+    });
+    for r in &summary.rows {
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{},{}",
+            field(&r.method),
+            r.runs,
+            r.mean_best,
+            opt(r.std_best),
+            r.median_best,
+            r.min_best,
+            r.max_best,
+            opt(r.mean_time_us)
+        );
+        if with_paper {
+            let _ = write!(s, ",{},{}", opt(r.paper_value), opt(r.paper_time_us));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Mean best-so-far per generation over the runs of each method.
+pub fn mean_curves(exp: &Experiment, records: &[RunRecord]) -> Vec<(String, Vec<(f64, f64)>)> {
+    exp.scenario()
+        .methods
+        .iter()
+        .enumerate()
+        .map(|(mi, m)| {
+            let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
+            let len = mine.iter().map(|r| r.curve.len()).max().unwrap_or(0);
+            let pts = (0..len)
+                .filter_map(|g| {
+                    let vals: Vec<&_> = mine.iter().filter_map(|r| r.curve.get(g)).collect();
+                    if vals.is_empty() {
+                        return None;
+                    }
+                    let mean = vals.iter().map(|c| c.best_fitness).sum::<f64>() / vals.len() as f64;
+                    Some((vals[0].generation as f64, mean))
+                })
+                .collect();
+            (m.name.clone(), pts)
+        })
+        .collect()
+}
+
+/// The best run of each method (ties: the lowest run index).
+fn best_per_method<'a>(
+    exp: &Experiment,
+    records: &'a [RunRecord],
+    direction: Direction,
+) -> Vec<Option<&'a RunRecord>> {
+    (0..exp.scenario().methods.len())
+        .map(|mi| {
+            records
+                .iter()
+                .filter(|r| r.method_index == mi && r.best.is_some())
+                .fold(None, |acc: Option<&RunRecord>, r| match acc {
+                    Some(a) if !direction.better(final_best(r), final_best(a)) => Some(a),
+                    _ => Some(r),
+                })
+        })
+        .collect()
+}
+
+/// `best-params.csv`: per method, its best run's vector with names.
+fn best_params_csv(names: &[String], best: &[Option<&RunRecord>]) -> String {
+    let mut s = String::from("method,run,fitness,branch");
+    for n in names {
+        s.push(',');
+        s.push_str(&field(n));
+    }
+    s.push('\n');
+    for r in best.iter().flatten() {
+        let Some(b) = &r.best else { continue };
+        let _ = write!(
+            s,
+            "{},{},{},{}",
+            field(&r.method),
+            r.run,
+            b.evaluation.value,
+            field(b.evaluation.tag.as_deref().unwrap_or(""))
+        );
+        for x in &b.position {
+            let _ = write!(s, ",{x}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The terminal table: ours beside the paper's.
+pub fn format_table(summary: &Summary) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}{}",
+        summary.name,
+        summary
+            .paper_source
+            .as_ref()
+            .map(|p| format!("  (paper: {p})"))
+            .unwrap_or_default()
+    );
+    let _ = writeln!(
+        s,
+        "  {:<16} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
+        "method", "runs", "mean best", "std", "best of runs", "paper", "time/run µs", "paper µs"
+    );
+    for r in &summary.rows {
+        let g = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_else(|| "-".into());
+        let t = |v: Option<f64>| v.map(|x| format!("{x:.1}")).unwrap_or_else(|| "-".into());
+        let best = match summary.direction {
+            Direction::Minimize => r.min_best,
+            Direction::Maximize => r.max_best,
+        };
+        let _ = writeln!(
+            s,
+            "  {:<16} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
+            r.method,
+            r.runs,
+            format!("{:.6e}", r.mean_best),
+            r.std_best
+                .map(|x| format!("{x:.3e}"))
+                .unwrap_or_else(|| "-".into()),
+            format!("{best:.6e}"),
+            g(r.paper_value),
+            t(r.mean_time_us),
+            t(r.paper_time_us),
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slugs_and_fields() {
+        assert_eq!(slug("Canonical PSO"), "canonical-pso");
+        assert_eq!(slug("PSO variant 3 (Gaussian)"), "pso-variant-3-gaussian");
+        assert_eq!(field("a,b"), "\"a,b\"");
+        assert_eq!(field("a \"b\""), "\"a \"\"b\"\"\"");
+        assert_eq!(field("plain"), "plain");
+    }
+}

@@ -1,0 +1,272 @@
+//! Running the jobs of a scenario: in parallel, checkpointed after every
+//! generation, resumable, interruptible.
+
+use super::job::{Job, Selection};
+use super::outputs::{self, Summary};
+use super::progress::Progress;
+use super::setup::Experiment;
+use super::store::{self, Checkpoint, CurveRow, OutDir, RunRecord};
+use anyhow::{bail, Context, Result};
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+static STOP: AtomicBool = AtomicBool::new(false);
+static HANDLER: OnceLock<()> = OnceLock::new();
+
+/// Install the Ctrl-C handler (once per process): the first Ctrl-C asks every
+/// job to stop after its current generation (its checkpoint is written); a
+/// second one exits at once (the checkpoints on disk are still consistent).
+pub fn install_interrupt_handler() {
+    HANDLER.get_or_init(|| {
+        let result = ctrlc::set_handler(|| {
+            if STOP.swap(true, Ordering::SeqCst) {
+                eprintln!("\nsecond interrupt: exiting now (checkpoints are consistent)");
+                std::process::exit(130);
+            }
+            eprintln!("\ninterrupt: stopping after the current generation of every job ...");
+        });
+        if let Err(e) = result {
+            eprintln!("warning: cannot install the Ctrl-C handler: {e}");
+        }
+    });
+}
+
+/// Whether a stop was requested.
+pub fn stop_requested() -> bool {
+    STOP.load(Ordering::SeqCst)
+}
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The output folder.
+    pub out: PathBuf,
+    /// Worker threads (`None`: all cores).
+    pub threads: Option<usize>,
+    /// Continue from checkpoints and records in `out`.
+    pub resume: bool,
+    /// Discard whatever `out` holds first.
+    pub force: bool,
+    /// Which jobs.
+    pub selection: Selection,
+    /// No progress display.
+    pub quiet: bool,
+    /// Report `mean_time_us` (false: leave it empty; see the scenario's
+    /// `timing`, which must also be true).
+    pub timing: bool,
+    /// Sleep this long after every generation (a test hook: makes a tiny
+    /// search slow enough to be killed mid-way).
+    pub generation_delay: Option<Duration>,
+}
+
+/// What a run ended with.
+#[derive(Debug)]
+pub enum RunOutcome {
+    /// Every job of the scenario is finished and the outputs are written.
+    Complete(Summary),
+    /// The selected slice is finished; other jobs are missing from `out`.
+    SliceDone {
+        /// Jobs with records in `out`.
+        finished: usize,
+        /// Jobs of the scenario.
+        total: usize,
+    },
+    /// Stopped by Ctrl-C; resume with `--resume`.
+    Interrupted {
+        /// Jobs with records in `out`.
+        finished: usize,
+        /// Jobs of the scenario.
+        total: usize,
+    },
+}
+
+/// Run the selected jobs of `exp` into `opts.out`, then write the outputs if
+/// every job of the scenario is finished.
+pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
+    let out = OutDir::new(&opts.out);
+    if opts.force {
+        out.wipe()?;
+    }
+    out.prepare(&exp.loaded.text, &exp.hash)?;
+    let jobs = opts.selection.apply(&exp.all_jobs());
+    if !opts.resume {
+        if let Some(j) = jobs
+            .iter()
+            .find(|j| out.record_path(**j).exists() || out.checkpoint_path(**j).exists())
+        {
+            bail!(
+                "{} already holds results of this scenario (e.g. {}); pass --resume to continue, \
+                 or --force to start over",
+                out.root.display(),
+                j.stem()
+            );
+        }
+    }
+    let pending: Vec<Job> = jobs
+        .iter()
+        .copied()
+        .filter(|j| !out.record_path(*j).exists())
+        .collect();
+    // A record finished but its checkpoint left behind (killed in between).
+    for j in &jobs {
+        if out.record_path(*j).exists() && out.checkpoint_path(*j).exists() {
+            let _ = std::fs::remove_file(out.checkpoint_path(*j));
+        }
+    }
+
+    let methods = &exp.scenario().methods;
+    let total: u64 = pending
+        .iter()
+        .map(|j| methods[j.method].generations as u64)
+        .sum();
+    let mut done = 0u64;
+    for j in &pending {
+        if let Some(c) = store::load::<Checkpoint>(&out.checkpoint_path(*j))? {
+            done += c.curve.len() as u64;
+        }
+    }
+    let progress = Progress::new(total, done, !opts.quiet);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .context("building the thread pool")?;
+    let results: Vec<Result<()>> = pool.install(|| {
+        pending
+            .par_iter()
+            .map(|j| run_job(exp, &out, *j, opts, &progress))
+            .collect()
+    });
+    progress.finish();
+    for r in results {
+        r?;
+    }
+
+    let all = exp.all_jobs();
+    let finished = all.iter().filter(|j| out.record_path(**j).exists()).count();
+    if stop_requested() && finished < all.len() {
+        return Ok(RunOutcome::Interrupted {
+            finished,
+            total: all.len(),
+        });
+    }
+    if finished < all.len() {
+        return Ok(RunOutcome::SliceDone {
+            finished,
+            total: all.len(),
+        });
+    }
+    let records = outputs::load_records(exp, &out)?;
+    let timing = opts.timing && exp.scenario().experiment.timing;
+    let summary = outputs::write_all(exp, &records, &out.root, timing)?;
+    Ok(RunOutcome::Complete(summary))
+}
+
+/// Run (or continue) one job to its end, or to a requested stop.
+fn run_job(
+    exp: &Experiment,
+    out: &OutDir,
+    job: Job,
+    opts: &RunOptions,
+    progress: &Progress,
+) -> Result<()> {
+    if stop_requested() {
+        return Ok(());
+    }
+    let method = &exp.scenario().methods[job.method];
+    let solver = exp.solvers[job.method].as_ref();
+    let problem = exp.problem.as_problem();
+    let ckpt_path = out.checkpoint_path(job);
+    let mut ck = match store::load::<Checkpoint>(&ckpt_path)? {
+        Some(c) => {
+            if c.scenario_hash != exp.hash
+                || c.method != method.name
+                || c.method_index != job.method
+                || c.run != job.run
+            {
+                bail!(
+                    "{} belongs to another scenario or job; delete it or use --force",
+                    ckpt_path.display()
+                );
+            }
+            c
+        }
+        None => {
+            let t0 = Instant::now();
+            let mut rng =
+                crate::seed::run_rng(exp.scenario().experiment.seed, &method.name, job.run as u64);
+            let state = solver.init(problem.bounds(), problem.direction(), &mut rng);
+            Checkpoint {
+                scenario_hash: exp.hash.clone(),
+                method: method.name.clone(),
+                method_index: job.method,
+                run: job.run,
+                state,
+                rng,
+                curve: Vec::new(),
+                elapsed_us: t0.elapsed().as_micros() as u64,
+            }
+        }
+    };
+    let worst = problem.direction().worst();
+    while !solver.is_done(&ck.state) {
+        if stop_requested() {
+            return Ok(());
+        }
+        let t0 = Instant::now();
+        let before = ck.state.progress.evaluations;
+        let xs = solver.ask(&mut ck.state, &mut ck.rng);
+        let evals = problem.evaluate_batch(&xs);
+        solver.tell(&mut ck.state, evals, &mut ck.rng);
+        ck.elapsed_us += t0.elapsed().as_micros() as u64;
+        let p = &ck.state.progress;
+        let (best, branch) = match &p.best {
+            Some(b) => (b.evaluation.value, b.evaluation.tag.clone()),
+            None => (worst, None),
+        };
+        ck.curve.push(CurveRow {
+            generation: p.generation,
+            evaluations: p.evaluations,
+            best_fitness: best,
+            branch,
+        });
+        progress.generation(
+            &method.name,
+            job.run,
+            p.generation,
+            method.generations,
+            p.evaluations - before,
+            best,
+        );
+        if solver.is_done(&ck.state) {
+            break;
+        }
+        store::save(&ckpt_path, &ck)?;
+        if let Some(d) = opts.generation_delay {
+            std::thread::sleep(d);
+        }
+    }
+    let record = RunRecord {
+        scenario_hash: ck.scenario_hash,
+        method: ck.method,
+        method_index: job.method,
+        run: job.run,
+        evaluations: ck.state.progress.evaluations,
+        best: ck.state.progress.best,
+        curve: ck.curve,
+        elapsed_us: ck.elapsed_us,
+    };
+    store::save(&out.record_path(job), &record)?;
+    // The record is durable; the checkpoint is now stale.
+    match std::fs::remove_file(&ckpt_path) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(e).with_context(|| format!("removing {}", ckpt_path.display())),
+    }
+    if let Some(d) = opts.generation_delay {
+        std::thread::sleep(d);
+    }
+    Ok(())
+}

@@ -1,0 +1,483 @@
+//! Scenario files: what one experiment runs, as TOML.
+//!
+//! ```toml
+//! [experiment]            # name, seed, runs, optional timing/description
+//! [problem]               # kind = "function" (function, dimension) or "biped"
+//! [biped]                 # only with kind = "biped": nepso::biped::BipedConfig
+//! [interpretation]        # nepso::optim::SwarmOptions (named interpretations)
+//! [[methods]]             # nepso::optim::MethodConfig, one table per method
+//! [paper]                 # optional: the paper's values, printed beside ours
+//! ```
+//!
+//! Every table rejects unknown fields. Errors name the file, the field (its
+//! key path, e.g. `methods[2].swarm`), the line, and what is allowed.
+
+use crate::biped::BipedConfig;
+use crate::optim::{MethodConfig, SwarmOptions};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name, seed, number of runs.
+    pub experiment: ExperimentSection,
+    /// What is optimised.
+    pub problem: ProblemSection,
+    /// The biped settings (only with `problem.kind = "biped"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub biped: Option<BipedConfig>,
+    /// Interpretation options shared by the swarm methods.
+    #[serde(default)]
+    pub interpretation: SwarmOptions,
+    /// The methods compared, in the order of every output.
+    pub methods: Vec<MethodConfig>,
+    /// The paper's values, to print beside ours.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paper: Option<PaperSection>,
+}
+
+/// `[experiment]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentSection {
+    /// Output folder name under `results/`: segments of `A-Za-z0-9._-`
+    /// separated by `/` (e.g. `quick/table6-rosenbrock`).
+    pub name: String,
+    /// The scenario seed; run r of method m uses `seed::run_rng(seed, m, r)`.
+    pub seed: u64,
+    /// Runs per method (>= 1).
+    pub runs: usize,
+    /// Whether `summary.csv` reports the wall-clock `mean_time_us` (the one
+    /// non-reproducible number). Default `true`.
+    #[serde(default = "default_true")]
+    pub timing: bool,
+    /// Free text shown by `nepso scenarios`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// What kind of problem a scenario optimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ProblemKind {
+    /// A test function of `nepso::functions` (minimised).
+    Function,
+    /// The CPG parameter search of the biped (maximised).
+    Biped,
+}
+
+/// `[problem]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProblemSection {
+    /// `"function"` or `"biped"`.
+    pub kind: ProblemKind,
+    /// The test function's name (kind = "function").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub function: Option<String>,
+    /// The test function's dimension (kind = "function").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dimension: Option<usize>,
+}
+
+/// `[paper]`: the published numbers for this experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSection {
+    /// Where they come from, e.g. "Table 6".
+    pub source: String,
+    /// What the value is, e.g. "mean best fitness over 50 runs".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Per method label (as in `[[methods]]`).
+    #[serde(default)]
+    pub values: BTreeMap<String, PaperValue>,
+}
+
+/// The paper's numbers for one method.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperValue {
+    /// Mean best fitness (Tables 6–9) or final fitness (Table 11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// Average time per run in microseconds (Tables 6, 8).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_us: Option<f64>,
+}
+
+/// A scenario error: the file, the field, the line if known, and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct ScenarioError {
+    /// The scenario file.
+    pub file: PathBuf,
+    /// The key path of the offending field (e.g. `methods[1].swarm`), empty
+    /// when the file as a whole is wrong.
+    pub field: String,
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if self.field.is_empty() {
+            write!(f, ": {}", self.message)
+        } else {
+            write!(f, ": field `{}`: {}", self.field, self.message)
+        }
+    }
+}
+
+/// A parsed and validated scenario with its source text.
+#[derive(Debug, Clone)]
+pub struct LoadedScenario {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The file's text (copied into the output folder).
+    pub text: String,
+    /// The parsed content.
+    pub scenario: Scenario,
+}
+
+impl LoadedScenario {
+    /// Read, parse and validate a scenario file (structure only: building the
+    /// problem and the solvers is [`crate::experiment::Experiment::build`]).
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: path.to_path_buf(),
+            field: String::new(),
+            line: None,
+            message: format!("cannot read the file: {e}"),
+        })?;
+        Self::from_text(path, text)
+    }
+
+    /// Parse and validate `text`, reporting errors against `path`.
+    pub fn from_text(path: &Path, text: String) -> Result<Self, ScenarioError> {
+        let scenario: Scenario = toml::from_str(&text).map_err(|e| {
+            let (field, line) = match e.span() {
+                Some(span) => {
+                    let (f, l) = key_path_at(&text, span.start);
+                    (f, Some(l))
+                }
+                None => (String::new(), None),
+            };
+            ScenarioError {
+                file: path.to_path_buf(),
+                field,
+                line,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        let loaded = LoadedScenario {
+            path: path.to_path_buf(),
+            text,
+            scenario,
+        };
+        loaded.validate()?;
+        Ok(loaded)
+    }
+
+    /// An error about `table.key`, located in the file if possible.
+    pub fn error(&self, table: &str, key: &str, message: impl Into<String>) -> ScenarioError {
+        let field = if key.is_empty() {
+            table.to_string()
+        } else if table.is_empty() {
+            key.to_string()
+        } else {
+            format!("{table}.{key}")
+        };
+        ScenarioError {
+            file: self.path.clone(),
+            line: locate(&self.text, table, key),
+            field,
+            message: message.into(),
+        }
+    }
+
+    /// The stable hash of the parsed content (not the text: comments and
+    /// layout may change; any value may not). Stored in an output folder so a
+    /// resume or a merge refuses to mix different scenarios.
+    pub fn content_hash(&self) -> String {
+        // serde_json of the parsed structs: fields in declaration order, maps
+        // sorted (BTreeMap), floats shortest round-trip, so the bytes and the
+        // FNV-1a hash are stable.
+        let json = serde_json::to_string(&self.scenario).expect("a scenario serialises");
+        format!("{:016x}", crate::seed::fnv1a(&json))
+    }
+
+    /// Range checks after parsing.
+    fn validate(&self) -> Result<(), ScenarioError> {
+        let s = &self.scenario;
+        validate_name(&s.experiment.name).map_err(|m| self.error("experiment", "name", m))?;
+        if s.experiment.runs == 0 {
+            return Err(self.error("experiment", "runs", "must be at least 1"));
+        }
+        if s.experiment.runs > 1_000_000 {
+            return Err(self.error("experiment", "runs", "must be at most 1000000"));
+        }
+        match s.problem.kind {
+            ProblemKind::Function => {
+                if s.problem.function.is_none() {
+                    return Err(self.error(
+                        "problem",
+                        "function",
+                        "missing: kind = \"function\" needs a function name (e.g. \"rosenbrock\")",
+                    ));
+                }
+                match s.problem.dimension {
+                    None => {
+                        return Err(self.error(
+                            "problem",
+                            "dimension",
+                            "missing: kind = \"function\" needs a dimension >= 1",
+                        ))
+                    }
+                    Some(0) => {
+                        return Err(self.error("problem", "dimension", "must be at least 1"))
+                    }
+                    Some(_) => {}
+                }
+                if s.biped.is_some() {
+                    return Err(self.error(
+                        "biped",
+                        "",
+                        "a [biped] table is only allowed with problem.kind = \"biped\"",
+                    ));
+                }
+            }
+            ProblemKind::Biped => {
+                if s.problem.function.is_some() {
+                    return Err(self.error(
+                        "problem",
+                        "function",
+                        "not allowed with kind = \"biped\" (the [biped] table configures it)",
+                    ));
+                }
+                if s.problem.dimension.is_some() {
+                    return Err(self.error(
+                        "problem",
+                        "dimension",
+                        "not allowed with kind = \"biped\" (the CPG parameter vector fixes it)",
+                    ));
+                }
+            }
+        }
+        if s.methods.is_empty() {
+            return Err(self.error("", "methods", "at least one [[methods]] table is needed"));
+        }
+        for (i, m) in s.methods.iter().enumerate() {
+            let table = format!("methods[{i}]");
+            if m.name.trim().is_empty() {
+                return Err(self.error(&table, "name", "must not be empty"));
+            }
+            if m.name.contains(['\n', '\r', '"']) {
+                return Err(self.error(&table, "name", "must not contain quotes or newlines"));
+            }
+            if s.methods[..i].iter().any(|o| o.name == m.name) {
+                return Err(self.error(
+                    &table,
+                    "name",
+                    format!(
+                        "`{}` is used by an earlier method; names must be unique",
+                        m.name
+                    ),
+                ));
+            }
+            if m.generations == 0 {
+                return Err(self.error(&table, "generations", "must be at least 1"));
+            }
+        }
+        if let Some(paper) = &s.paper {
+            for key in paper.values.keys() {
+                if !s.methods.iter().any(|m| &m.name == key) {
+                    let names: Vec<_> = s.methods.iter().map(|m| m.name.as_str()).collect();
+                    return Err(self.error(
+                        "paper.values",
+                        key,
+                        format!("no method is called `{key}`; allowed: {names:?}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn validate_name(name: &str) -> Result<(), String> {
+    let ok = !name.is_empty()
+        && name.split('/').all(|seg| {
+            !seg.is_empty()
+                && seg != "."
+                && seg != ".."
+                && seg
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
+        });
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "`{name}` is not allowed: use segments of letters, digits, `.`, `_`, `-` separated by `/` (it names the folder under results/)"
+        ))
+    }
+}
+
+/// Walk the lines of a TOML text, calling `visit(table_path, key, line_no)`
+/// for every `key = value` line and `visit(table_path, "", line_no)` for every
+/// header. Array-of-tables headers get an index (`methods[2]`). This is a
+/// line-level reading, enough to point at the field of an error.
+fn walk(text: &str, mut visit: impl FnMut(&str, &str, usize) -> bool) {
+    let mut table = String::new();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        if let Some(rest) = line.strip_prefix("[[") {
+            let name = rest.split("]]").next().unwrap_or("").trim().to_string();
+            let n = counts.entry(name.clone()).or_insert(0);
+            table = format!("{name}[{n}]");
+            *n += 1;
+            if visit(&table, "", i + 1) {
+                return;
+            }
+        } else if let Some(rest) = line.strip_prefix('[') {
+            let name = rest.split(']').next().unwrap_or("").trim();
+            // A sub-table of the latest array element, e.g. [methods.extra].
+            table = name
+                .split('.')
+                .map(|s| s.trim().trim_matches('"').to_string())
+                .collect::<Vec<_>>()
+                .join(".");
+            if let Some((head, _)) = table.split_once('.') {
+                if let Some(n) = counts.get(head) {
+                    table = format!("{head}[{}]{}", n - 1, &table[head.len()..]);
+                }
+            }
+            if visit(&table, "", i + 1) {
+                return;
+            }
+        } else if let Some((key, _)) = line.split_once('=') {
+            let key = key.trim().trim_matches('"').trim_matches('\'');
+            if visit(&table, key, i + 1) {
+                return;
+            }
+        }
+    }
+}
+
+/// The key path and 1-based line at byte `offset` of `text`.
+fn key_path_at(text: &str, offset: usize) -> (String, usize) {
+    let target = text[..offset.min(text.len())].matches('\n').count() + 1;
+    let mut found = (String::new(), target);
+    walk(text, |table, key, line| {
+        if line > target {
+            return true;
+        }
+        found = if key.is_empty() {
+            (table.to_string(), target)
+        } else if line == target {
+            let path = if table.is_empty() {
+                key.to_string()
+            } else {
+                format!("{table}.{key}")
+            };
+            (path, target)
+        } else {
+            (table.to_string(), target)
+        };
+        false
+    });
+    found
+}
+
+/// The line of `key` in `table` (or of the table header when `key` is empty).
+fn locate(text: &str, table: &str, key: &str) -> Option<usize> {
+    let mut found = None;
+    let mut header = None;
+    walk(text, |t, k, line| {
+        if t == table {
+            if k.is_empty() && header.is_none() {
+                header = Some(line);
+            } else if k == key {
+                found = Some(line);
+                return true;
+            }
+        }
+        false
+    });
+    found.or(header)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str = "[experiment]\nname = \"x\"\nseed = 1\nruns = 2\n\n[problem]\nkind = \"function\"\nfunction = \"sphere\"\ndimension = 3\n\n[[methods]]\nname = \"a\"\ngenerations = 5\n\n[[methods]]\nname = \"b\"\ngenerations = 5\n";
+
+    #[test]
+    fn key_paths_name_array_elements() {
+        let off = TEXT.rfind("generations").unwrap();
+        assert_eq!(
+            key_path_at(TEXT, off),
+            ("methods[1].generations".into(), 17)
+        );
+        let off = TEXT.find("seed").unwrap();
+        assert_eq!(key_path_at(TEXT, off), ("experiment.seed".into(), 3));
+        assert_eq!(locate(TEXT, "methods[0]", "name"), Some(12));
+        assert_eq!(locate(TEXT, "problem", "nope"), Some(6));
+    }
+
+    #[test]
+    fn names_are_folder_safe() {
+        assert!(validate_name("quick/table6-rosenbrock").is_ok());
+        assert!(validate_name("a b").is_err());
+        assert!(validate_name("../x").is_err());
+        assert!(validate_name("a//b").is_err());
+        assert!(validate_name("").is_err());
+    }
+
+    #[test]
+    fn hash_ignores_comments_but_not_values() {
+        let p = Path::new("t.toml");
+        let a = LoadedScenario::from_text(p, TEXT.to_string()).unwrap();
+        let b = LoadedScenario::from_text(p, format!("# comment\n{TEXT}")).unwrap();
+        let c = LoadedScenario::from_text(p, TEXT.replace("seed = 1", "seed = 2")).unwrap();
+        assert_eq!(a.content_hash(), b.content_hash());
+        assert_ne!(a.content_hash(), c.content_hash());
+    }
+
+    #[test]
+    fn errors_name_file_field_and_line() {
+        let p = Path::new("bad.toml");
+        let e = LoadedScenario::from_text(p, TEXT.replace("runs = 2", "runs = 0")).unwrap_err();
+        assert_eq!(e.field, "experiment.runs");
+        assert_eq!(e.line, Some(4));
+        assert!(e
+            .to_string()
+            .starts_with("bad.toml:4: field `experiment.runs`"));
+        let e = LoadedScenario::from_text(p, TEXT.replace("seed = 1", "seed = 1\nsed = 3"))
+            .unwrap_err();
+        assert_eq!(e.field, "experiment.sed", "{e}");
+        assert!(e.message.contains("unknown field"), "{e}");
+        let e =
+            LoadedScenario::from_text(p, TEXT.replace("runs = 2", "runs = \"two\"")).unwrap_err();
+        assert_eq!(e.field, "experiment.runs", "{e}");
+    }
+}

@@ -1,0 +1,103 @@
+//! From a validated scenario to the objects a run needs: the problem and one
+//! solver per method.
+
+use super::scenario::{LoadedScenario, ProblemKind, Scenario, ScenarioError};
+use crate::biped::BipedProblem;
+use crate::optim::{build_solver, Problem, Solver};
+
+/// The problem of a scenario.
+pub enum ProblemInstance {
+    /// A test function.
+    Function(Box<dyn Problem + Send>),
+    /// The CPG parameter search.
+    Biped(Box<BipedProblem>),
+}
+
+impl ProblemInstance {
+    /// The problem as the solvers see it.
+    pub fn as_problem(&self) -> &dyn Problem {
+        match self {
+            ProblemInstance::Function(p) => p.as_ref(),
+            ProblemInstance::Biped(p) => p.as_ref(),
+        }
+    }
+
+    /// The biped problem, when it is one.
+    pub fn biped(&self) -> Option<&BipedProblem> {
+        match self {
+            ProblemInstance::Biped(p) => Some(p),
+            ProblemInstance::Function(_) => None,
+        }
+    }
+}
+
+/// A scenario ready to run.
+pub struct Experiment {
+    /// The scenario and its text.
+    pub loaded: LoadedScenario,
+    /// Its content hash.
+    pub hash: String,
+    /// The problem.
+    pub problem: ProblemInstance,
+    /// One solver per method, in the scenario's order.
+    pub solvers: Vec<Box<dyn Solver>>,
+}
+
+impl Experiment {
+    /// Build the problem and the solvers; errors name the scenario field.
+    pub fn build(loaded: LoadedScenario) -> Result<Self, ScenarioError> {
+        let s = &loaded.scenario;
+        let problem = match s.problem.kind {
+            ProblemKind::Function => {
+                let name = s.problem.function.as_deref().unwrap_or_default();
+                let dim = s.problem.dimension.unwrap_or(0);
+                let f = crate::functions::by_name(name, dim)
+                    .map_err(|e| loaded.error("problem", "function", e.to_string()))?;
+                ProblemInstance::Function(f)
+            }
+            ProblemKind::Biped => {
+                let config = s.biped.clone().unwrap_or_default();
+                let p = BipedProblem::new(config)
+                    .map_err(|e| loaded.error("biped", "", e.to_string()))?;
+                ProblemInstance::Biped(Box::new(p))
+            }
+        };
+        let mut solvers = Vec::with_capacity(s.methods.len());
+        for (i, m) in s.methods.iter().enumerate() {
+            let solver = build_solver(m, &s.interpretation)
+                .map_err(|e| loaded.error(&format!("methods[{i}]"), &e.field, e.message.clone()))?;
+            solvers.push(solver);
+        }
+        Ok(Self::from_parts(loaded, problem, solvers))
+    }
+
+    /// Assemble an experiment from already-built parts (tests use this with
+    /// their own solvers).
+    pub fn from_parts(
+        loaded: LoadedScenario,
+        problem: ProblemInstance,
+        solvers: Vec<Box<dyn Solver>>,
+    ) -> Self {
+        assert_eq!(solvers.len(), loaded.scenario.methods.len());
+        let hash = loaded.content_hash();
+        Experiment {
+            loaded,
+            hash,
+            problem,
+            solvers,
+        }
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.loaded.scenario
+    }
+
+    /// Every (method, run) job in output order.
+    pub fn all_jobs(&self) -> Vec<super::Job> {
+        let runs = self.scenario().experiment.runs;
+        (0..self.scenario().methods.len())
+            .flat_map(|m| (0..runs).map(move |r| super::Job { method: m, run: r }))
+            .collect()
+    }
+}
