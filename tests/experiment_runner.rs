@@ -14,7 +14,7 @@ use std::path::Path;
 
 /// The fields a `[[methods]]` table needs besides `name` (the dummy solvers
 /// below ignore them; the scenario must still parse).
-const METHOD_FIELDS: &str = "generations = 6\n";
+const METHOD_FIELDS: &str = "algorithm = \"random\"\nswarm = 4\ngenerations = 6\n";
 
 struct Sphere(Bounds);
 

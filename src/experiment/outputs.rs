@@ -334,7 +334,7 @@ pub fn format_table(summary: &Summary) -> String {
     );
     let _ = writeln!(
         s,
-        "  {:<16} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
+        "  {:<28} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
         "method", "runs", "mean best", "std", "best of runs", "paper", "time/run µs", "paper µs"
     );
     for r in &summary.rows {
@@ -346,7 +346,7 @@ pub fn format_table(summary: &Summary) -> String {
         };
         let _ = writeln!(
             s,
-            "  {:<16} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
+            "  {:<28} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
             r.method,
             r.runs,
             format!("{:.6e}", r.mean_best),

@@ -118,10 +118,12 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
     }
 
     let methods = &exp.scenario().methods;
-    let total: u64 = pending
-        .iter()
-        .map(|j| methods[j.method].generations as u64)
-        .sum();
+    let asks = |j: &Job| {
+        exp.scenario()
+            .interpretation
+            .total_asks(methods[j.method].generations)
+    };
+    let total: u64 = pending.iter().map(|j| asks(j) as u64).sum();
     let mut done = 0u64;
     for j in &pending {
         if let Some(c) = store::load::<Checkpoint>(&out.checkpoint_path(*j))? {
@@ -236,7 +238,7 @@ fn run_job(
             &method.name,
             job.run,
             p.generation,
-            method.generations,
+            exp.scenario().interpretation.total_asks(method.generations),
             p.evaluations - before,
             best,
         );

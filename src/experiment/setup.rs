@@ -64,8 +64,17 @@ impl Experiment {
         };
         let mut solvers = Vec::with_capacity(s.methods.len());
         for (i, m) in s.methods.iter().enumerate() {
-            let solver = build_solver(m, &s.interpretation)
-                .map_err(|e| loaded.error(&format!("methods[{i}]"), &e.field, e.message.clone()))?;
+            let solver = build_solver(m, &s.interpretation).map_err(|e| {
+                // Option errors are about the shared [interpretation] table.
+                match e.field.strip_prefix("interpretation.") {
+                    Some(key) => loaded.error(
+                        "interpretation",
+                        key,
+                        format!("{} (checked for method `{}`)", e.message, m.name),
+                    ),
+                    None => loaded.error(&format!("methods[{i}]"), &e.field, e.message.clone()),
+                }
+            })?;
             solvers.push(solver);
         }
         Ok(Self::from_parts(loaded, problem, solvers))

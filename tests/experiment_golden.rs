@@ -1,0 +1,87 @@
+//! Regression test: the small seeded scenario `tests/golden/small.toml`
+//! must reproduce `tests/golden/small-curves.csv` and `small-summary.csv`
+//! byte for byte, with 1 and with 2 threads.
+//!
+//! The golden files were produced by this code and checked by eye (best so
+//! far never worsens, magnitudes plausible for Rosenbrock 2-D). To
+//! regenerate them on purpose (after an intended change of a solver, the
+//! seed derivation or the CSV format):
+//!
+//! ```text
+//! NEPSO_BLESS=1 cargo test --test experiment_golden
+//! git diff tests/golden/
+//! ```
+
+use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome, Selection};
+use std::path::{Path, PathBuf};
+
+fn golden(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(name)
+}
+
+fn run(out: &Path, threads: usize) {
+    let loaded = LoadedScenario::load(&golden("small.toml")).unwrap();
+    let exp = Experiment::build(loaded).unwrap();
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        threads: Some(threads),
+        resume: false,
+        force: false,
+        selection: Selection::All,
+        quiet: true,
+        timing: true, // the scenario's `timing = false` must win
+        generation_delay: None,
+    };
+    let outcome = experiment::run(&exp, &opts).unwrap();
+    assert!(matches!(outcome, RunOutcome::Complete(_)), "{outcome:?}");
+}
+
+#[test]
+fn small_scenario_matches_the_golden_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
+    run(&one, 1);
+    run(&two, 2);
+    for (produced, name) in [
+        ("curves.csv", "small-curves.csv"),
+        ("summary.csv", "small-summary.csv"),
+    ] {
+        let a = std::fs::read_to_string(one.join(produced)).unwrap();
+        let b = std::fs::read_to_string(two.join(produced)).unwrap();
+        assert_eq!(a, b, "{produced}: 1 thread vs 2 threads");
+        if std::env::var_os("NEPSO_BLESS").is_some() {
+            std::fs::write(golden(name), &a).unwrap();
+            continue;
+        }
+        let want = std::fs::read_to_string(golden(name)).unwrap_or_else(|e| {
+            panic!("{name}: {e}; create it with NEPSO_BLESS=1 cargo test --test experiment_golden")
+        });
+        assert_eq!(a, want, "{produced} differs from tests/golden/{name}");
+    }
+}
+
+#[test]
+fn golden_curves_are_sane() {
+    // Independent of the bytes: best so far never worsens, evaluations grow
+    // by the swarm size, 3 methods x 3 runs x 10 generations.
+    let text = std::fs::read_to_string(golden("small-curves.csv")).unwrap();
+    let mut rows = text.lines();
+    assert_eq!(
+        rows.next(),
+        Some("method,run,generation,evaluations,best_fitness")
+    );
+    let rows: Vec<Vec<&str>> = rows.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3 * 3 * 10);
+    for w in rows.windows(2) {
+        if w[0][0] == w[1][0] && w[0][1] == w[1][1] {
+            let (a, b): (f64, f64) = (w[0][4].parse().unwrap(), w[1][4].parse().unwrap());
+            assert!(b <= a, "best so far worsened: {w:?}");
+            let (ea, eb): (usize, usize) = (w[0][3].parse().unwrap(), w[1][3].parse().unwrap());
+            assert_eq!(eb, ea + 8, "{w:?}");
+        }
+    }
+    for r in &rows {
+        let v: f64 = r[4].parse().unwrap();
+        assert!((0.0..100.0).contains(&v), "{r:?}");
+    }
+}
