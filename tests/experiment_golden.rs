@@ -16,7 +16,9 @@ use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome
 use std::path::{Path, PathBuf};
 
 fn golden(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name)
 }
 
 fn run(out: &Path, threads: usize) {

@@ -5,8 +5,10 @@
 use nepso::experiment::{
     self, Experiment, LoadedScenario, ProblemInstance, RunOptions, RunOutcome, Selection,
 };
+use nepso::optim::config::Algorithm;
 use nepso::optim::{
-    BestSoFar, Bounds, Direction, Evaluation, InnerState, Problem, Progress, Solver, SolverState,
+    build_solver, BestSoFar, Bounds, Direction, Evaluation, MethodConfig, Problem, Progress,
+    Solver, SolverState, SwarmOptions,
 };
 use nepso::seed::SearchRng;
 use rand::Rng;
@@ -38,15 +40,19 @@ struct Dummy {
 }
 
 impl Solver for Dummy {
-    fn init(&self, _b: &Bounds, _d: Direction, _rng: &mut SearchRng) -> SolverState {
-        SolverState {
-            progress: Progress {
-                generation: 0,
-                evaluations: 0,
-                best: None,
-            },
-            inner: InnerState::Empty,
-        }
+    fn init(&self, b: &Bounds, d: Direction, rng: &mut SearchRng) -> SolverState {
+        // Any valid inner state will do (the dummy keeps nothing in it):
+        // borrow random search's and reset the counters.
+        let m = MethodConfig::new("inner", Algorithm::Random, 4, self.generations);
+        let mut state = build_solver(&m, &SwarmOptions::default())
+            .unwrap()
+            .init(b, d, rng);
+        state.progress = Progress {
+            generation: 0,
+            evaluations: 0,
+            best: None,
+        };
+        state
     }
     fn ask(&self, _state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
         let w = self.half_width;

@@ -1,0 +1,301 @@
+//! The `nepso` binary end to end on the small scenario of
+//! `tests/golden/small.toml`: SIGKILL at several points and resume gives the
+//! bytes of an uninterrupted run; two shards merged equal a whole run; bad
+//! scenarios are refused with the file and the field named.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn small() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/small.toml")
+}
+
+fn nepso(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_nepso"))
+        .args(args)
+        .output()
+        .expect("the nepso binary runs")
+}
+
+fn ok(args: &[&str]) -> Output {
+    let o = nepso(args);
+    assert!(
+        o.status.success(),
+        "nepso {args:?} failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn outputs(dir: &Path) -> (String, String) {
+    let r = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    (r("curves.csv"), r("summary.csv"))
+}
+
+fn count(dir: &Path) -> usize {
+    std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|e| e.path().extension().is_some_and(|x| x == "cbor"))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
+/// Start a slow run (a delay after every generation), wait until `ready`
+/// holds for the output folder (or the run ends), then SIGKILL it.
+fn run_and_kill(out: &Path, resume: bool, ready: impl Fn(&Path) -> bool) {
+    let scen = small();
+    let mut args = vec![
+        "run",
+        s(&scen),
+        "--out",
+        s(out),
+        "--threads",
+        "1",
+        "--quiet",
+        "--no-timing",
+        "--generation-delay-ms",
+        "15",
+    ];
+    if resume {
+        args.push("--resume");
+    }
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nepso"))
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while !ready(out) && start.elapsed() < Duration::from_secs(60) {
+        if child.try_wait().unwrap().is_some() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+}
+
+#[test]
+fn killed_and_resumed_runs_equal_an_uninterrupted_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&whole),
+        "--quiet",
+        "--no-timing",
+    ]);
+    let want = outputs(&whole);
+
+    let cut = tmp.path().join("cut");
+    let ckpts = cut.join("checkpoints");
+    let runs = cut.join("runs");
+    // 1. As soon as the first checkpoint exists (mid-way through job 1).
+    run_and_kill(&cut, false, |_| count(&ckpts) >= 1);
+    assert_eq!(count(&runs), 0, "killed before the first job finished");
+    // 2. Right after the first record appears (record vs checkpoint window).
+    run_and_kill(&cut, true, |_| count(&runs) >= 1);
+    // 3. A few jobs later, mid-job.
+    run_and_kill(&cut, true, |_| count(&runs) >= 4 && count(&ckpts) >= 1);
+    // 4. After a fixed time, wherever it is.
+    let t0 = Instant::now();
+    run_and_kill(&cut, true, |_| t0.elapsed() > Duration::from_millis(137));
+    assert!(count(&runs) < 9, "the run finished before the last kill");
+    assert!(!cut.join("curves.csv").exists());
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&cut),
+        "--quiet",
+        "--no-timing",
+        "--resume",
+    ]);
+    assert_eq!(outputs(&cut), want);
+    assert_eq!(count(&ckpts), 0, "finished jobs leave no checkpoint");
+}
+
+#[test]
+fn merged_shards_equal_a_whole_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&whole),
+        "--quiet",
+        "--no-timing",
+    ]);
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&a),
+        "--shard",
+        "0/2",
+        "--quiet",
+    ]);
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&b),
+        "--shard",
+        "1/2",
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    assert!(
+        !a.join("curves.csv").exists(),
+        "a slice alone writes no CSV"
+    );
+    let merged = tmp.path().join("merged");
+    // Incomplete: one slice only.
+    let o = nepso(&["merge", s(&merged), s(&a), "--no-timing"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("lack"));
+    ok(&["merge", s(&merged), s(&a), s(&b), "--no-timing", "--quiet"]);
+    assert_eq!(outputs(&merged), outputs(&whole));
+    // `--runs` slices too.
+    let (c, d) = (tmp.path().join("c"), tmp.path().join("d"));
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&c),
+        "--runs",
+        "0..1",
+        "--quiet",
+    ]);
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&d),
+        "--runs",
+        "1..3",
+        "--quiet",
+    ]);
+    let merged2 = tmp.path().join("merged2");
+    ok(&["merge", s(&merged2), s(&c), s(&d), "--quiet"]);
+    assert_eq!(outputs(&merged2), outputs(&whole));
+}
+
+/// `nepso check` on a variant of the small scenario: the error text.
+fn check_error(tmp: &Path, edit: impl Fn(&str) -> String) -> String {
+    let text = std::fs::read_to_string(small()).unwrap();
+    let path = tmp.join("bad.toml");
+    std::fs::write(&path, edit(&text)).unwrap();
+    let o = nepso(&["check", s(&path)]);
+    assert!(!o.status.success(), "a bad scenario passed the check");
+    let all = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(all.contains("bad.toml"), "the file is not named: {all}");
+    all
+}
+
+#[test]
+fn malformed_scenarios_name_the_file_and_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    // Unknown field in the second method.
+    let e = check_error(t, |x| {
+        x.replace(
+            "name = \"PSO Variant 3\"\n",
+            "name = \"PSO Variant 3\"\nswarn = 3\n",
+        )
+    });
+    assert!(
+        e.contains("methods[1].swarn") && e.contains("unknown field"),
+        "{e}"
+    );
+    assert!(e.contains("swarm"), "the allowed names are listed: {e}");
+    // Wrong type.
+    let e = check_error(t, |x| x.replace("runs = 3", "runs = \"three\""));
+    assert!(e.contains("experiment.runs") && e.contains(":10"), "{e}");
+    // Out of range, caught after parsing.
+    let e = check_error(t, |x| x.replace("runs = 3", "runs = 0"));
+    assert!(
+        e.contains("experiment.runs") && e.contains("at least 1"),
+        "{e}"
+    );
+    let e = check_error(t, |x| x.replacen("swarm = 8", "swarm = 1", 1));
+    assert!(e.contains("methods[0].swarm") && e.contains(">= 2"), "{e}");
+    // Unknown names.
+    let e = check_error(t, |x| x.replace("\"variant3\"", "\"variant4\""));
+    assert!(
+        e.contains("methods[1].algorithm") && e.contains("variant3"),
+        "{e}"
+    );
+    let e = check_error(t, |x| x.replace("rosenbrock-paper", "rosenbruck"));
+    assert!(e.contains("problem.function"), "{e}");
+    let e = check_error(t, |x| {
+        x.replace("[interpretation]", "[interpretation]\nbound = \"clip\"")
+    });
+    assert!(
+        e.contains("interpretation.bound") && e.contains("bounds"),
+        "{e}"
+    );
+    let e = check_error(t, |x| {
+        x.replace("[interpretation]", "[interpretation]\nbandwidth_h = -1.0")
+    });
+    assert!(e.contains("interpretation.bandwidth_h"), "{e}");
+    // A [paper] value for a method that does not exist.
+    let e = check_error(t, |x| {
+        format!("{x}\n[paper.values]\nNEPS = {{ value = 1.0 }}\n")
+    });
+    assert!(e.contains("paper.values.NEPS"), "{e}");
+    // The real scenarios all pass.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut files: Vec<String> = Vec::new();
+    for d in [dir.clone(), dir.join("quick")] {
+        for e in std::fs::read_dir(d).unwrap().filter_map(Result::ok) {
+            if e.path().extension().is_some_and(|x| x == "toml") {
+                files.push(e.path().to_str().unwrap().to_string());
+            }
+        }
+    }
+    let mut args = vec!["check"];
+    args.extend(files.iter().map(String::as_str));
+    ok(&args);
+}
+
+#[test]
+fn a_changed_scenario_is_not_resumed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("o");
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&out),
+        "--runs",
+        "0..1",
+        "--quiet",
+    ]);
+    let text = std::fs::read_to_string(small()).unwrap();
+    let changed = tmp.path().join("changed.toml");
+    std::fs::write(&changed, text.replace("seed = 2024", "seed = 2025")).unwrap();
+    let o = nepso(&["run", s(&changed), "--out", s(&out), "--resume", "--quiet"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different scenario"));
+    // Without --resume an existing folder is refused too.
+    let o = nepso(&["run", s(&small()), "--out", s(&out), "--quiet"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+}
