@@ -109,9 +109,12 @@ pub fn write_all(
             &dir.join("best-params.csv"),
             best_params_csv(&b.parameter_names(), &best).as_bytes(),
         )?;
+        let gaits = dir.join("gaits");
+        std::fs::create_dir_all(&gaits)
+            .with_context(|| format!("creating {}", gaits.display()))?;
         for rec in best.iter().flatten() {
             if let Some(bs) = &rec.best {
-                b.write_gait(&bs.position, dir, &slug(&rec.method))
+                b.write_gait(&bs.position, &gaits, &slug(&rec.method))
                     .with_context(|| format!("writing the best gait of {}", rec.method))?;
             }
         }
