@@ -1,11 +1,16 @@
-//! Regression test: the small seeded scenario `tests/golden/small.toml`
-//! must reproduce `tests/golden/small-curves.csv` and `small-summary.csv`
-//! byte for byte, with 1 and with 2 threads.
+//! Regression tests: the small seeded scenarios `tests/golden/small.toml`
+//! (three swarm methods on Rosenbrock 2-D) and `biped-small.toml` (a tiny
+//! CPG search) must reproduce `tests/golden/<stem>-curves.csv`,
+//! `<stem>-summary.csv` (and for the biped `<stem>-best-params.csv`) byte for
+//! byte, with 1 and with 2 threads.
 //!
 //! The golden files were produced by this code and checked by eye (best so
 //! far never worsens, magnitudes plausible for Rosenbrock 2-D). To
 //! regenerate them on purpose (after an intended change of a solver, the
 //! seed derivation or the CSV format):
+//!
+//! The biped files also pin the biped model and simulation: an intended
+//! change there (src/biped/, src/cpg/, src/ode/) needs a re-bless too.
 //!
 //! ```text
 //! NEPSO_BLESS=1 cargo test --test experiment_golden
@@ -21,8 +26,8 @@ fn golden(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn run(out: &Path, threads: usize) {
-    let loaded = LoadedScenario::load(&golden("small.toml")).unwrap();
+fn run(scenario: &str, out: &Path, threads: usize) {
+    let loaded = LoadedScenario::load(&golden(scenario)).unwrap();
     let exp = Experiment::build(loaded).unwrap();
     let opts = RunOptions {
         out: out.to_path_buf(),
@@ -38,24 +43,22 @@ fn run(out: &Path, threads: usize) {
     assert!(matches!(outcome, RunOutcome::Complete(_)), "{outcome:?}");
 }
 
-#[test]
-fn small_scenario_matches_the_golden_files() {
+/// Run `<stem>.toml` with 1 and 2 threads; compare with the golden files.
+fn check(stem: &str, files: &[&str]) {
     let tmp = tempfile::tempdir().unwrap();
     let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
-    run(&one, 1);
-    run(&two, 2);
-    for (produced, name) in [
-        ("curves.csv", "small-curves.csv"),
-        ("summary.csv", "small-summary.csv"),
-    ] {
+    run(&format!("{stem}.toml"), &one, 1);
+    run(&format!("{stem}.toml"), &two, 2);
+    for produced in files {
+        let name = format!("{stem}-{produced}");
         let a = std::fs::read_to_string(one.join(produced)).unwrap();
         let b = std::fs::read_to_string(two.join(produced)).unwrap();
         assert_eq!(a, b, "{produced}: 1 thread vs 2 threads");
         if std::env::var_os("NEPSO_BLESS").is_some() {
-            std::fs::write(golden(name), &a).unwrap();
+            std::fs::write(golden(&name), &a).unwrap();
             continue;
         }
-        let want = std::fs::read_to_string(golden(name)).unwrap_or_else(|e| {
+        let want = std::fs::read_to_string(golden(&name)).unwrap_or_else(|e| {
             panic!("{name}: {e}; create it with NEPSO_BLESS=1 cargo test --test experiment_golden")
         });
         assert_eq!(a, want, "{produced} differs from tests/golden/{name}");
@@ -63,7 +66,20 @@ fn small_scenario_matches_the_golden_files() {
 }
 
 #[test]
+fn small_scenario_matches_the_golden_files() {
+    check("small", &["curves.csv", "summary.csv"]);
+}
+
+#[test]
+fn small_cpg_search_matches_the_golden_files() {
+    check("biped-small", &["curves.csv", "summary.csv", "best-params.csv"]);
+}
+
+#[test]
 fn golden_curves_are_sane() {
+    if std::env::var_os("NEPSO_BLESS").is_some() {
+        return; // the files are being rewritten concurrently
+    }
     // Independent of the bytes: best so far never worsens, evaluations grow
     // by the swarm size, 3 methods x 3 runs x 10 generations.
     let text = std::fs::read_to_string(golden("small-curves.csv")).unwrap();
