@@ -79,7 +79,11 @@ fn a_simulation_result_matches_the_in_process_one_bit_exactly() {
 fn a_panic_in_the_child_becomes_an_error() {
     let r: Result<u8, _> = isolated(|| panic!("candidate 17 is bad"));
     match r {
-        Err(SandboxError::Panicked(m)) => assert!(m.contains("candidate 17 is bad"), "{m}"),
+        Err(SandboxError::Panicked(m)) => {
+            assert!(m.contains("candidate 17 is bad"), "{m}");
+            // The message carries the panic's location.
+            assert!(m.contains("ode_crash.rs"), "{m}");
+        }
         other => panic!("expected Panicked, got {other:?}"),
     }
     let r: Result<u8, _> = run_in_process(|| panic!("in process too"));

@@ -15,8 +15,8 @@ use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
-use std::sync::atomic::{AtomicI32, Ordering};
-use std::sync::{Mutex, Once};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::sync::Once;
 
 static INIT: Once = Once::new();
 
@@ -29,7 +29,52 @@ static FATAL_FD: AtomicI32 = AtomicI32::new(-1);
 /// Serialises every use of ODE's one process-global random number generator
 /// (`dRandSetSeed`, `dRandGetSeed` and `dWorldQuickStep` with more than 8
 /// iterations, which draws from it).
-pub(crate) static RNG_LOCK: Mutex<()> = Mutex::new(());
+///
+/// A spin lock rather than a `Mutex` so that a forked sandbox child can
+/// reset it: if another thread of the parent held it at the fork, that
+/// thread does not exist in the child and the lock would never be released.
+pub(crate) static RNG_LOCK: RngLock = RngLock(AtomicBool::new(false));
+
+/// See [`RNG_LOCK`].
+pub(crate) struct RngLock(AtomicBool);
+
+/// Holds [`RNG_LOCK`] until dropped.
+pub(crate) struct RngGuard;
+
+impl RngLock {
+    /// Acquire the lock (spinning, then yielding: it is held for one
+    /// QuickStep at most).
+    #[inline]
+    pub(crate) fn lock(&'static self) -> RngGuard {
+        let mut spins = 0u32;
+        while self
+            .0
+            .compare_exchange_weak(false, true, Ordering::Acquire, Ordering::Relaxed)
+            .is_err()
+        {
+            spins += 1;
+            if spins < 64 {
+                std::hint::spin_loop();
+            } else {
+                std::thread::yield_now();
+            }
+        }
+        RngGuard
+    }
+
+    /// Release the lock unconditionally: only for a freshly forked child,
+    /// which runs a single thread.
+    pub(crate) fn reset_after_fork(&self) {
+        self.0.store(false, Ordering::Release);
+    }
+}
+
+impl Drop for RngGuard {
+    #[inline]
+    fn drop(&mut self) {
+        RNG_LOCK.0.store(false, Ordering::Release);
+    }
+}
 
 thread_local! {
     static MESSAGES: RefCell<VecDeque<OdeMessage>> = const { RefCell::new(VecDeque::new()) };
@@ -86,6 +131,12 @@ pub fn take_messages() -> Vec<OdeMessage> {
 /// Used by the crash sandbox in its child process.
 pub(crate) fn set_fatal_text_fd(fd: i32) {
     FATAL_FD.store(fd, Ordering::SeqCst);
+}
+
+/// Make the wrapper's process-wide state usable in a freshly forked child
+/// (single-threaded): release locks that a vanished parent thread may hold.
+pub(crate) fn after_fork_in_child() {
+    RNG_LOCK.reset_after_fork();
 }
 
 /// Called by the C shim with ODE's formatted text.
@@ -149,7 +200,7 @@ fn write_all(fd: i32, mut bytes: &[u8]) {
 /// `dWorldQuickStep` with more than 8 iterations.
 pub fn rand_seed() -> u64 {
     init();
-    let _g = RNG_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let _g = RNG_LOCK.lock();
     // SAFETY: reads a plain global; serialised by RNG_LOCK.
     unsafe { ode_sys::dRandGetSeed() as u64 }
 }
@@ -159,7 +210,7 @@ pub fn rand_seed() -> u64 {
 /// module docs on determinism.
 pub fn set_rand_seed(seed: u64) {
     init();
-    let _g = RNG_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let _g = RNG_LOCK.lock();
     // SAFETY: writes a plain global; serialised by RNG_LOCK.
     unsafe { ode_sys::dRandSetSeed(seed as std::os::raw::c_ulong) }
 }

@@ -338,7 +338,7 @@ impl World {
         }
         self.collide_now();
         let ok = if iterations > 8 {
-            let _g = RNG_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+            let _g = RNG_LOCK.lock();
             // SAFETY: live world; the global RNG it draws from is locked.
             unsafe { sys::dWorldQuickStep(self.world, dt) }
         } else {

@@ -3,13 +3,57 @@
 use super::{panic_text, SandboxError};
 use serde::{de::DeserializeOwned, Serialize};
 use std::os::raw::c_int;
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, Once};
+use std::time::{Duration, Instant};
 
 /// Pipe ends currently open in this process for sandbox calls. A child
 /// closes the ones that belong to other calls (forked concurrently from
 /// other threads), so that each parent sees end-of-file as soon as its own
 /// child is gone.
 static OPEN_FDS: Mutex<Vec<c_int>> = Mutex::new(Vec::new());
+
+thread_local! {
+    /// Set in a sandbox child (on its only thread).
+    static IN_CHILD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// The child's last panic message (set by the panic hook).
+    static CHILD_PANIC: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+static HOOK: Once = Once::new();
+
+/// Install (once, in the parent, before the first fork) a panic hook that
+/// in a sandbox child records the message with its location instead of
+/// printing it, and defers to the previous hook everywhere else. Printing
+/// in the child would take stderr's lock, which a parent thread may have
+/// held at the fork; and calling `set_hook` in the child itself could
+/// deadlock on the hook lock for the same reason.
+fn install_panic_hook() {
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if IN_CHILD.try_with(|c| c.get()).unwrap_or(false) {
+                let _ = CHILD_PANIC.try_with(|p| *p.borrow_mut() = Some(info.to_string()));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// Largest time a child may run before it is killed, in ms (0: no limit).
+static TIMEOUT_MS: AtomicU64 = AtomicU64::new(DEFAULT_TIMEOUT_MS);
+
+/// The default child time limit: 10 minutes, far beyond any episode, to
+/// turn a hung child (e.g. a lock held by a parent thread at the fork)
+/// into an error instead of a hung search.
+pub const DEFAULT_TIMEOUT_MS: u64 = 600_000;
+
+/// Set the time limit of each isolated call (`None`: no limit).
+pub fn set_timeout(limit: Option<Duration>) {
+    let ms = limit.map_or(0, |d| d.as_millis().clamp(1, u64::MAX as u128) as u64);
+    TIMEOUT_MS.store(ms, Ordering::SeqCst);
+}
 
 /// Tags of the result stream.
 const TAG_VALUE: u8 = b'V';
@@ -56,6 +100,7 @@ where
     // Make sure ODE is initialised in the parent, so children do not each
     // redo it (and the handlers are in place before any fork).
     crate::ode::init();
+    install_panic_hook();
     let mut open = OPEN_FDS.lock().unwrap_or_else(|e| e.into_inner());
     let result = pipe()?;
     let text = match pipe() {
@@ -91,12 +136,21 @@ where
     close(result.write);
     close(text.write);
     drop(open);
-    let bytes = read_to_end(result.read);
+    let bytes = read_until_eof_or_deadline(result.read, pid);
     let status = wait(pid);
     let fatal = read_to_end(text.read);
     unregister_and_close(&[result.read, text.read]);
     let status = status?;
-    decode(&bytes.map_err(io_err)?, status, &fatal.unwrap_or_default())
+    let bytes = match bytes {
+        Ok(b) => b,
+        Err(ReadError::TimedOut(ms)) => {
+            return Err(SandboxError::Crashed(format!(
+                "timed out after {ms} ms and was killed"
+            )))
+        }
+        Err(ReadError::Io(e)) => return Err(io_err(e)),
+    };
+    decode(&bytes, status, &fatal.unwrap_or_default())
 }
 
 fn io_err(e: std::io::Error) -> SandboxError {
@@ -122,7 +176,9 @@ where
         libc::close(result.read);
         libc::close(text.read);
     }
+    crate::ode::after_fork_in_child();
     crate::ode::set_fatal_text_fd(text.write);
+    IN_CHILD.with(|c| c.set(true));
     let out = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(v) => {
             let mut buf = vec![TAG_VALUE];
@@ -136,8 +192,13 @@ where
             }
         }
         Err(p) => {
+            let text = CHILD_PANIC
+                .try_with(|c| c.borrow_mut().take())
+                .ok()
+                .flatten()
+                .unwrap_or_else(|| panic_text(p.as_ref()));
             let mut b = vec![TAG_PANIC];
-            b.extend_from_slice(panic_text(p.as_ref()).as_bytes());
+            b.extend_from_slice(text.as_bytes());
             b
         }
     };
@@ -157,6 +218,60 @@ fn write_all(fd: c_int, mut bytes: &[u8]) {
             continue;
         } else {
             return;
+        }
+    }
+}
+
+enum ReadError {
+    TimedOut(u64),
+    Io(std::io::Error),
+}
+
+/// Read the child's result to EOF; past the time limit, kill the child.
+fn read_until_eof_or_deadline(fd: c_int, pid: libc::pid_t) -> Result<Vec<u8>, ReadError> {
+    let limit = TIMEOUT_MS.load(Ordering::SeqCst);
+    if limit == 0 {
+        return read_to_end(fd).map_err(ReadError::Io);
+    }
+    let start = Instant::now();
+    let mut out = Vec::new();
+    let mut buf = [0u8; 8192];
+    loop {
+        let left = limit.saturating_sub(start.elapsed().as_millis() as u64);
+        if left == 0 {
+            // SAFETY: `pid` is our child, not yet reaped (so the pid cannot
+            // have been reused).
+            unsafe { libc::kill(pid, libc::SIGKILL) };
+            return Err(ReadError::TimedOut(limit));
+        }
+        let mut pfd = libc::pollfd {
+            fd,
+            events: libc::POLLIN,
+            revents: 0,
+        };
+        // SAFETY: one valid pollfd.
+        let r = unsafe { libc::poll(&mut pfd, 1, left.min(i32::MAX as u64) as c_int) };
+        if r < 0 {
+            let e = std::io::Error::last_os_error();
+            if e.raw_os_error() == Some(libc::EINTR) {
+                continue;
+            }
+            return Err(ReadError::Io(e));
+        }
+        if r == 0 {
+            continue;
+        }
+        // SAFETY: `buf` is writable for its length.
+        let n = unsafe { libc::read(fd, buf.as_mut_ptr().cast(), buf.len()) };
+        if n > 0 {
+            out.extend_from_slice(&buf[..n as usize]);
+        } else if n == 0 {
+            return Ok(out);
+        } else {
+            let e = std::io::Error::last_os_error();
+            if e.raw_os_error() != Some(libc::EINTR) {
+                return Err(ReadError::Io(e));
+            }
         }
     }
 }

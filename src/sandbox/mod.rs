@@ -32,6 +32,13 @@
 //! fork-safe: it resets its locks in the child), and should not print or
 //! take process-wide locks (stdout, a logger, a rayon pool). The child never
 //! runs destructors or `atexit` handlers: it leaves with `_exit`.
+//! Two consequences are handled here: a panic in the child is recorded by
+//! a hook installed once in the parent (it defers to the previous hook
+//! outside children) instead of being printed, and a child that does not
+//! finish within [`set_timeout`]'s limit (default [`DEFAULT_TIMEOUT_MS`])
+//! is killed and reported as [`SandboxError::Crashed`], so a deadlocked
+//! child cannot hang the search. An application that replaces the panic
+//! hook after the first call loses only the first of these.
 //! The child asks for `SIGKILL` when its parent *thread* dies
 //! (`PR_SET_PDEATHSIG`), so call [`isolated`] from a thread that outlives
 //! the call (any caller does, since the call blocks).
@@ -48,6 +55,8 @@
 //! caught) for debugging or for measuring the isolation overhead.
 
 mod child;
+
+pub use child::{set_timeout, DEFAULT_TIMEOUT_MS};
 
 use serde::{de::DeserializeOwned, Serialize};
 use std::sync::atomic::{AtomicU8, Ordering};
