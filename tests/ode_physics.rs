@@ -199,3 +199,22 @@ fn universal_joint_torques_move_its_axes() {
     assert!(w.universal_angle(u, Second).abs() > 1e-3);
     assert!(w.universal_angle_rate(u, Second).abs() > 1e-2);
 }
+
+/// The hash space gives the same kind of physics (a box comes to rest on
+/// the plane); its pair order may differ from the simple space's.
+#[test]
+fn hash_space_box_comes_to_rest() {
+    let mut w = World::with_space(nepso::ode::SpaceKind::Hash).unwrap();
+    w.set_gravity([0.0, 0.0, -G]).unwrap();
+    w.create_plane([0.0, 0.0, 1.0], 0.0).unwrap();
+    let b = w.create_body();
+    w.set_mass(b, &Mass::box_total(1.0, [0.2; 3]).unwrap());
+    w.set_position(b, [0.0, 0.0, 0.5]).unwrap();
+    let g = w.create_box([0.2; 3]).unwrap();
+    w.attach_geom(g, Some(b)).unwrap();
+    for _ in 0..2000 {
+        w.step(0.001).unwrap();
+    }
+    assert!((w.position(b)[2] - 0.1).abs() < 2e-3);
+    assert!(w.contacts_of(g) > 0);
+}
