@@ -5,6 +5,10 @@
 //! headline), "min/min" the ratio of the fastest batches. Also the
 //! crash sandbox's overhead per call.
 //!
+//! Scene timings are this thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`),
+//! so that other processes on a shared machine disturb them less; the
+//! sandbox timings are wall time (they include a child process).
+//!
 //! Run: `cargo bench --bench ode_parity` (set `ODE_BENCH_REPS` for more
 //! repetitions).
 
@@ -59,10 +63,22 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// This thread's CPU time, in seconds: unlike wall time it does not count
+/// the time the (shared, loaded) machine gives to other processes.
+fn thread_cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid timespec to write.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 fn time_us_per_step(f: impl FnOnce() -> f64, steps: usize) -> f64 {
-    let t = Instant::now();
+    let t = thread_cpu_s();
     black_box(f());
-    t.elapsed().as_secs_f64() * 1e6 / steps as f64
+    (thread_cpu_s() - t) * 1e6 / steps as f64
 }
 
 fn main() {
@@ -110,7 +126,10 @@ fn main() {
             Stepper::Quick(20),
         ),
     ];
-    println!("ode_parity: {reps} interleaved repetitions of {steps} steps (dt = 1 ms) per case");
+    println!(
+        "ode_parity: {reps} interleaved repetitions of {steps} steps (dt = 1 ms) per case, \
+         thread CPU time"
+    );
     println!(
         "{:<32} {:>12} {:>12} {:>10} {:>10}",
         "scene / stepper", "Rust us/step", "C us/step", "Rust/C", "min/min"

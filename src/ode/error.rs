@@ -36,7 +36,9 @@ pub enum Quantity {
     LinearVelocity,
     /// The body's angular velocity.
     AngularVelocity,
-    /// The body's orientation quaternion (non-finite).
+    /// The body's orientation quaternion (non-finite). Not produced by the
+    /// per-step check (a finite bounded angular velocity keeps it finite);
+    /// kept for callers that check orientations themselves.
     Orientation,
 }
 

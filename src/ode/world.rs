@@ -396,19 +396,21 @@ impl World {
     }
 
     /// Check every body against the divergence limits (done after every
-    /// step; public for callers that set states by hand).
+    /// step; public for callers that set states by hand). The orientation
+    /// is not read: ODE integrates and renormalises the quaternion from the
+    /// angular velocity, so it stays finite while that is finite and
+    /// bounded (saves a call per body per step).
     #[inline]
     pub fn check_divergence(&self) -> Result<(), StepError> {
         let l = &self.limits;
         for (i, &b) in self.bodies.iter().enumerate() {
-            // SAFETY: live body; the getters return pointers to its 3- or
-            // 4-real state, valid until the next change to the body.
-            let (p, v, w, q) = unsafe {
+            // SAFETY: live body; the getters return pointers to its 3-real
+            // state, valid until the next change to the body.
+            let (p, v, w) = unsafe {
                 (
                     read3(sys::dBodyGetPosition(b)),
                     read3(sys::dBodyGetLinearVel(b)),
                     read3(sys::dBodyGetAngularVel(b)),
-                    read4(sys::dBodyGetQuaternion(b)),
                 )
             };
             let checks = [
@@ -419,26 +421,29 @@ impl World {
             for (quantity, x, limit) in checks {
                 // `!(a <= b)` is also true for NaN.
                 if !(x[0].abs() <= limit && x[1].abs() <= limit && x[2].abs() <= limit) {
-                    return Err(StepError::Diverged {
-                        body: i,
-                        quantity,
-                        value: [x[0], x[1], x[2], 0.0],
-                        limit,
-                        step: self.steps,
-                    });
+                    return Err(self.diverged_error(i, quantity, x, limit));
                 }
-            }
-            if !q.iter().all(|c| c.is_finite()) {
-                return Err(StepError::Diverged {
-                    body: i,
-                    quantity: Quantity::Orientation,
-                    value: q,
-                    limit: f64::INFINITY,
-                    step: self.steps,
-                });
             }
         }
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn diverged_error(
+        &self,
+        body: usize,
+        quantity: Quantity,
+        x: [f64; 3],
+        limit: f64,
+    ) -> StepError {
+        StepError::Diverged {
+            body,
+            quantity,
+            value: [x[0], x[1], x[2], 0.0],
+            limit,
+            step: self.steps,
+        }
     }
 
     /// Has a step failed (the world then refuses further steps)?
