@@ -168,6 +168,25 @@ fn main() {
     }
     println!("worst median ratio Rust/C: {worst:.4} (target <= 1.02)");
 
+    // Building and tearing down each scene (0 steps), included above once
+    // per batch.
+    for (name, scene) in [
+        ("box_on_plane", Scene::Box),
+        ("hinge_chain", Scene::Chain),
+        ("legs11", Scene::Legs11),
+    ] {
+        let (mut rs, mut cs) = (Vec::new(), Vec::new());
+        for _ in 0..201 {
+            rs.push(time_us_per_step(|| run_rust(scene, Stepper::Step, 0), 1));
+            cs.push(time_us_per_step(|| run_c(scene, Stepper::Step, 0), 1));
+        }
+        println!(
+            "build + teardown {name:<13} Rust {:8.2} us, C {:8.2} us",
+            median(&mut rs),
+            median(&mut cs)
+        );
+    }
+
     // Sandbox overhead: a trivial closure through fork vs in the process.
     let calls = 200;
     let mut forked = Vec::new();

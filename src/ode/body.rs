@@ -242,7 +242,16 @@ impl World {
         // SAFETY: live world; the body is destroyed in Drop (before the
         // world).
         let b = unsafe { sys::dBodyCreate(self.world) };
+        // SAFETY: live body; the getters only return addresses inside it.
+        let ptrs = unsafe {
+            [
+                sys::dBodyGetPosition(b),
+                sys::dBodyGetLinearVel(b),
+                sys::dBodyGetAngularVel(b),
+            ]
+        };
         self.bodies.push(b);
+        self.body_state.push(ptrs);
         BodyHandle {
             world: self.id,
             index: (self.bodies.len() - 1) as u32,

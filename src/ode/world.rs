@@ -77,6 +77,9 @@ pub struct World {
     pub(crate) contact_group: sys::dJointGroupID,
     threading: sys::dThreadingImplementationID,
     pub(crate) bodies: Vec<sys::dBodyID>,
+    /// Per body: ODE's pointers to its position, linear and angular
+    /// velocity, read by the divergence check without three calls per body.
+    pub(crate) body_state: Vec<[*const sys::dReal; 3]>,
     pub(crate) geoms: Vec<sys::dGeomID>,
     pub(crate) joints: Vec<sys::dJointID>,
     contacts: Vec<sys::dContact>,
@@ -134,6 +137,7 @@ impl World {
                 contact_group: std::ptr::null_mut(),
                 threading: std::ptr::null_mut(),
                 bodies: Vec::new(),
+                body_state: Vec::new(),
                 geoms: Vec::new(),
                 joints: Vec::new(),
                 contacts: Vec::new(),
@@ -403,16 +407,13 @@ impl World {
     #[inline]
     pub fn check_divergence(&self) -> Result<(), StepError> {
         let l = &self.limits;
-        for (i, &b) in self.bodies.iter().enumerate() {
-            // SAFETY: live body; the getters return pointers to its 3-real
-            // state, valid until the next change to the body.
-            let (p, v, w) = unsafe {
-                (
-                    read3(sys::dBodyGetPosition(b)),
-                    read3(sys::dBodyGetLinearVel(b)),
-                    read3(sys::dBodyGetAngularVel(b)),
-                )
-            };
+        for (i, ptrs) in self.body_state.iter().enumerate() {
+            // SAFETY: the pointers are what dBodyGetPosition/LinearVel/
+            // AngularVel returned for a body that is still alive; in ODE
+            // they are the addresses of arrays inside the dxBody object
+            // (`b->posr.pos`, `b->lvel`, `b->avel` in 0.16's ode/src/body.cpp),
+            // which never moves and is freed only by dBodyDestroy in Drop.
+            let (p, v, w) = unsafe { (read3(ptrs[0]), read3(ptrs[1]), read3(ptrs[2])) };
             let checks = [
                 (Quantity::Position, p, l.max_position),
                 (Quantity::LinearVelocity, v, l.max_linear_velocity),
