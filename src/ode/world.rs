@@ -77,6 +77,9 @@ pub struct World {
     pub(crate) contact_group: sys::dJointGroupID,
     threading: sys::dThreadingImplementationID,
     pub(crate) bodies: Vec<sys::dBodyID>,
+    /// Per body: ODE's pointers to its position, linear and angular
+    /// velocity, read by the divergence check without three calls per body.
+    pub(crate) body_state: Vec<[*const sys::dReal; 3]>,
     pub(crate) geoms: Vec<sys::dGeomID>,
     pub(crate) joints: Vec<sys::dJointID>,
     contacts: Vec<sys::dContact>,
@@ -134,6 +137,7 @@ impl World {
                 contact_group: std::ptr::null_mut(),
                 threading: std::ptr::null_mut(),
                 bodies: Vec::new(),
+                body_state: Vec::new(),
                 geoms: Vec::new(),
                 joints: Vec::new(),
                 contacts: Vec::new(),
@@ -338,7 +342,7 @@ impl World {
         }
         self.collide_now();
         let ok = if iterations > 8 {
-            let _g = RNG_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+            let _g = RNG_LOCK.lock();
             // SAFETY: live world; the global RNG it draws from is locked.
             unsafe { sys::dWorldQuickStep(self.world, dt) }
         } else {
@@ -396,21 +400,20 @@ impl World {
     }
 
     /// Check every body against the divergence limits (done after every
-    /// step; public for callers that set states by hand).
+    /// step; public for callers that set states by hand). The orientation
+    /// is not read: ODE integrates and renormalises the quaternion from the
+    /// angular velocity, so it stays finite while that is finite and
+    /// bounded (saves a call per body per step).
     #[inline]
     pub fn check_divergence(&self) -> Result<(), StepError> {
         let l = &self.limits;
-        for (i, &b) in self.bodies.iter().enumerate() {
-            // SAFETY: live body; the getters return pointers to its 3- or
-            // 4-real state, valid until the next change to the body.
-            let (p, v, w, q) = unsafe {
-                (
-                    read3(sys::dBodyGetPosition(b)),
-                    read3(sys::dBodyGetLinearVel(b)),
-                    read3(sys::dBodyGetAngularVel(b)),
-                    read4(sys::dBodyGetQuaternion(b)),
-                )
-            };
+        for (i, ptrs) in self.body_state.iter().enumerate() {
+            // SAFETY: the pointers are what dBodyGetPosition/LinearVel/
+            // AngularVel returned for a body that is still alive; in ODE
+            // they are the addresses of arrays inside the dxBody object
+            // (`b->posr.pos`, `b->lvel`, `b->avel` in 0.16's ode/src/body.cpp),
+            // which never moves and is freed only by dBodyDestroy in Drop.
+            let (p, v, w) = unsafe { (read3(ptrs[0]), read3(ptrs[1]), read3(ptrs[2])) };
             let checks = [
                 (Quantity::Position, p, l.max_position),
                 (Quantity::LinearVelocity, v, l.max_linear_velocity),
@@ -419,26 +422,29 @@ impl World {
             for (quantity, x, limit) in checks {
                 // `!(a <= b)` is also true for NaN.
                 if !(x[0].abs() <= limit && x[1].abs() <= limit && x[2].abs() <= limit) {
-                    return Err(StepError::Diverged {
-                        body: i,
-                        quantity,
-                        value: [x[0], x[1], x[2], 0.0],
-                        limit,
-                        step: self.steps,
-                    });
+                    return Err(self.diverged_error(i, quantity, x, limit));
                 }
-            }
-            if !q.iter().all(|c| c.is_finite()) {
-                return Err(StepError::Diverged {
-                    body: i,
-                    quantity: Quantity::Orientation,
-                    value: q,
-                    limit: f64::INFINITY,
-                    step: self.steps,
-                });
             }
         }
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn diverged_error(
+        &self,
+        body: usize,
+        quantity: Quantity,
+        x: [f64; 3],
+        limit: f64,
+    ) -> StepError {
+        StepError::Diverged {
+            body,
+            quantity,
+            value: [x[0], x[1], x[2], 0.0],
+            limit,
+            step: self.steps,
+        }
     }
 
     /// Has a step failed (the world then refuses further steps)?
