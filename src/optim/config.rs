@@ -228,6 +228,10 @@ pub enum Sampling {
     AroundEntries,
     /// Uniform in the bounding box of the repository's entries.
     BoundingBox,
+    /// K repository entries drawn uniformly (with replacement): e_best is
+    /// then "selected from the experience repository" (Section 4.2) by its
+    /// smoothed value, like a tournament selection (Section 4.3).
+    Entries,
 }
 
 /// Whether e_best is estimated once per generation or per particle.

@@ -330,6 +330,12 @@ impl Repository {
                     *o = (self.coord(d, s) + h * z).clamp(0.0, 1.0);
                 }
             }
+            Sampling::Entries => {
+                let s = ((rng.uniform01() * self.len as f64) as usize).min(self.len - 1);
+                for (d, o) in out.iter_mut().enumerate() {
+                    *o = self.coord(d, s);
+                }
+            }
             Sampling::BoundingBox => {
                 for (d, o) in out.iter_mut().enumerate() {
                     let col = &self.coords[d * self.capacity..d * self.capacity + self.len];
