@@ -13,16 +13,19 @@ fn cpu() -> f64 {
 }
 fn main() {
     let mut rng = nepso::seed::SearchRng::seed_from_u64(1);
-    let mut repo = Repository::new(10, 300);
+    let dim: usize = std::env::var("PD")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(10);
+    let mut repo = Repository::new(dim, 300);
     for _ in 0..300 {
-        let x: Vec<f64> = (0..10).map(|_| rng.random()).collect();
+        let x: Vec<f64> = (0..dim).map(|_| rng.random()).collect();
         repo.push(&x, rng.random::<f64>() * 100.0);
     }
     let mut q = Vec::new();
     repo.kernel_coefficients(Bandwidth::Fixed, 0.1, &mut q);
     let mut base = Vec::new();
     repo.prepare(&q, &mut base);
-    let samples: Vec<f64> = (0..100).map(|_| rng.random()).collect();
+    let samples: Vec<f64> = (0..10 * dim).map(|_| rng.random()).collect();
     let mut scratch = Vec::new();
     let mut out = vec![0.0; 10];
     let reps = 20000;

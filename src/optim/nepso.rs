@@ -5,7 +5,8 @@
 //! Everything works on coordinates normalised to [0, 1] per dimension, so
 //! one bandwidth means the same fraction of the range in every dimension.
 //!
-//! Storage is dimension-major (`coords[d * capacity + slot]`) so the inner
+//! Storage is dimension-major (`coords[d * stride + slot]`, the stride
+//! rounded up to whole blocks of [`BLOCK`] zero-padded slots) so the inner
 //! distance loop runs over contiguous entries and vectorises.
 
 use super::config::{Bandwidth, Sampling};
@@ -19,10 +20,12 @@ use serde::{Deserialize, Serialize};
 pub struct Repository {
     dim: usize,
     capacity: usize,
+    /// `capacity` rounded up to a multiple of [`BLOCK`].
+    stride: usize,
     len: usize,
     /// Slot the next entry is written to (the oldest one once full).
     head: usize,
-    /// Dimension-major coordinates, `dim * capacity`.
+    /// Dimension-major coordinates, `dim * stride`.
     coords: Vec<f64>,
     /// Values, `capacity`; only the first `len` slots (in slot order) are used.
     values: Vec<f64>,
@@ -38,9 +41,10 @@ impl Repository {
         Repository {
             dim,
             capacity,
+            stride: capacity.div_ceil(BLOCK) * BLOCK,
             len: 0,
             head: 0,
-            coords: vec![0.0; dim * capacity],
+            coords: vec![0.0; dim * capacity.div_ceil(BLOCK) * BLOCK],
             values: vec![0.0; capacity],
         }
     }
@@ -84,7 +88,7 @@ impl Repository {
         }
         let slot = self.head;
         for (d, &c) in x_norm.iter().enumerate() {
-            self.coords[d * self.capacity + slot] = c;
+            self.coords[d * self.stride + slot] = c;
         }
         self.values[slot] = value;
         self.head = (self.head + 1) % self.capacity;
@@ -110,7 +114,7 @@ impl Repository {
             .map(|i| {
                 let s = self.slot(i);
                 let x = (0..self.dim)
-                    .map(|d| self.coords[d * self.capacity + s])
+                    .map(|d| self.coords[d * self.stride + s])
                     .collect();
                 (x, self.values[s])
             })
@@ -120,7 +124,7 @@ impl Repository {
     /// Coordinate `d` of the entry in storage slot `s` (slot order, not age).
     #[inline]
     fn coord(&self, d: usize, s: usize) -> f64 {
-        self.coords[d * self.capacity + s]
+        self.coords[d * self.stride + s]
     }
 
     /// Per-dimension kernel coefficients `q_d = 1 / (2 h_d^2)` for a rule.
@@ -134,7 +138,7 @@ impl Repository {
             let h = match rule {
                 Bandwidth::Fixed => fixed_h,
                 Bandwidth::Scott | Bandwidth::Silverman => {
-                    let col = &self.coords[d * self.capacity..d * self.capacity + self.len];
+                    let col = &self.coords[d * self.stride..d * self.stride + self.len];
                     let mean = col.iter().sum::<f64>() / n;
                     let var = col.iter().map(|c| (c - mean) * (c - mean)).sum::<f64>() / n;
                     let base = var.sqrt() * n.powf(-1.0 / (dimf + 4.0));
@@ -153,12 +157,14 @@ impl Repository {
     /// `base_t = sum_d q_d (x^t_d)^2` for every stored slot: the part of the
     /// squared kernel distance that does not depend on the sample, computed
     /// once per generation (and per bandwidth) instead of once per sample.
+    /// `base` covers `len` rounded up to whole blocks (padding slots hold
+    /// zeros or old entries, finite either way, and are ignored later).
     pub fn prepare(&self, q: &[f64], base: &mut Vec<f64>) {
-        let n = self.len;
+        let n = self.len.div_ceil(BLOCK) * BLOCK;
         base.clear();
         base.resize(n, 0.0);
         for (d, &qd) in q.iter().enumerate().take(self.dim) {
-            let col = &self.coords[d * self.capacity..d * self.capacity + n];
+            let col = &self.coords[d * self.stride..d * self.stride + n];
             for (b, &c) in base.iter_mut().zip(col) {
                 *b += qd * c * c;
             }
@@ -258,43 +264,35 @@ impl Repository {
         scratch: &mut Vec<f64>,
         out: &mut [f64],
     ) {
-        // 32 entries = four independent AVX-512 (eight AVX2) accumulators,
-        // enough to hide the latency of the subtraction chain over d.
-        const B: usize = 32;
         let n = self.len;
+        let padded = n.div_ceil(BLOCK) * BLOCK;
         let dim = self.dim;
-        let cap = self.capacity;
+        let stride = self.stride;
         let k = samples.len() / dim;
-        debug_assert!(n > 0 && base.len() == n && out.len() == k);
+        debug_assert!(n > 0 && base.len() == padded && out.len() == k);
         scratch.clear();
-        scratch.resize(n + dim, 0.0);
-        let (e, coef) = scratch.split_at_mut(n);
+        scratch.resize(padded + dim, 0.0);
+        let (e_all, coef) = scratch.split_at_mut(padded);
         let values = &self.values[..n];
         for (s, o) in samples.chunks_exact(dim).zip(out.iter_mut()) {
             for d in 0..dim {
                 coef[d] = 2.0 * q[d] * s[d];
             }
-            // e_t = base_t - sum_d coef_d c_td, in blocks of B entries so
-            // the partial sums stay in registers across the dimensions.
-            let full = n / B * B;
-            for t0 in (0..full).step_by(B) {
-                let mut acc = [0.0; B];
-                acc.copy_from_slice(&base[t0..t0 + B]);
+            // e_t = base_t - sum_d coef_d c_td, in blocks of BLOCK entries so
+            // the partial sums stay in registers across the dimensions; the
+            // zero padding means there is no scalar tail.
+            for t0 in (0..padded).step_by(BLOCK) {
+                let mut acc = [0.0; BLOCK];
+                acc.copy_from_slice(&base[t0..t0 + BLOCK]);
                 for (d, &a) in coef.iter().enumerate() {
-                    let col = &self.coords[d * cap + t0..d * cap + t0 + B];
-                    for j in 0..B {
+                    let col = &self.coords[d * stride + t0..d * stride + t0 + BLOCK];
+                    for j in 0..BLOCK {
                         acc[j] -= a * col[j];
                     }
                 }
-                e[t0..t0 + B].copy_from_slice(&acc);
+                e_all[t0..t0 + BLOCK].copy_from_slice(&acc);
             }
-            for t in full..n {
-                let mut acc = base[t];
-                for (d, &a) in coef.iter().enumerate() {
-                    acc -= a * self.coords[d * cap + t];
-                }
-                e[t] = acc;
-            }
+            let e = &mut e_all[..n];
             let min = min_of(e);
             // Weights w_t = exp(min - e_t) in (0, 1], then the ratio.
             for ei in e.iter_mut() {
@@ -338,7 +336,7 @@ impl Repository {
             }
             Sampling::BoundingBox => {
                 for (d, o) in out.iter_mut().enumerate() {
-                    let col = &self.coords[d * self.capacity..d * self.capacity + self.len];
+                    let col = &self.coords[d * self.stride..d * self.stride + self.len];
                     let lo = col.iter().copied().fold(f64::INFINITY, f64::min);
                     let hi = col.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                     *o = lo + rng.uniform01() * (hi - lo);
@@ -398,41 +396,66 @@ pub struct KernelBuffers {
     pub weights: Vec<f64>,
 }
 
-/// Minimum of a non-empty slice without NaN, four lanes at a time (the
+/// Entries per block of the distance loop: 32 = four independent AVX-512
+/// (eight AVX2) accumulators, enough to hide the subtraction chain over d.
+pub const BLOCK: usize = 32;
+
+/// Lanes of the reductions: 16 independent partial results hide the
+/// latency of the add/min chains (two AVX-512, four AVX2 registers).
+const LANES: usize = 16;
+
+/// Minimum of a non-empty slice without NaN, in [`LANES`] lanes (the
 /// minimum does not depend on the order, so this equals a plain fold).
 #[inline(always)]
 fn min_of(e: &[f64]) -> f64 {
-    let mut m = [f64::INFINITY; 4];
-    let mut chunks = e.chunks_exact(4);
-    for c in &mut chunks {
-        for j in 0..4 {
+    let mut m = [f64::INFINITY; LANES];
+    let full = e.len() / LANES * LANES;
+    for t0 in (0..full).step_by(LANES) {
+        let c: &[f64; LANES] = e[t0..t0 + LANES].try_into().expect("LANES long");
+        for j in 0..LANES {
             m[j] = if c[j] < m[j] { c[j] } else { m[j] };
         }
     }
-    let mut r = m[0].min(m[1]).min(m[2].min(m[3]));
-    for &x in chunks.remainder() {
+    let mut r = f64::INFINITY;
+    for &x in m.iter().chain(&e[full..]) {
         r = r.min(x);
     }
     r
 }
 
-/// `(sum w_t r_t, sum w_t)` with four partial sums in a fixed order, so the
-/// result is the same whatever vector width the compiler uses.
+/// `(sum w_t r_t, sum w_t)` with [`LANES`] partial sums combined in a fixed
+/// order, so the result is the same whatever vector width the compiler uses.
 #[inline(always)]
 fn weighted_sums(w: &[f64], r: &[f64]) -> (f64, f64) {
-    let mut num = [0.0; 4];
-    let mut den = [0.0; 4];
-    let mut wc = w.chunks_exact(4);
-    let mut rc = r.chunks_exact(4);
-    for (a, b) in (&mut wc).zip(&mut rc) {
-        for j in 0..4 {
-            num[j] += a[j] * b[j];
+    let mut num = [0.0; LANES];
+    let mut den = [0.0; LANES];
+    let full = w.len() / LANES * LANES;
+    // Two separate passes: each is a plain lane-wise loop the vectoriser
+    // maps onto whole registers.
+    for t0 in (0..full).step_by(LANES) {
+        let a: &[f64; LANES] = w[t0..t0 + LANES].try_into().expect("LANES long");
+        for j in 0..LANES {
             den[j] += a[j];
         }
     }
-    let mut n = (num[0] + num[1]) + (num[2] + num[3]);
-    let mut d = (den[0] + den[1]) + (den[2] + den[3]);
-    for (a, b) in wc.remainder().iter().zip(rc.remainder()) {
+    for t0 in (0..full).step_by(LANES) {
+        let a: &[f64; LANES] = w[t0..t0 + LANES].try_into().expect("LANES long");
+        let b: &[f64; LANES] = r[t0..t0 + LANES].try_into().expect("LANES long");
+        for j in 0..LANES {
+            num[j] += a[j] * b[j];
+        }
+    }
+    // Pairwise combination of the lanes, then the tail in order.
+    let mut width = LANES;
+    while width > 1 {
+        width /= 2;
+        for j in 0..width {
+            num[j] += num[j + width];
+            den[j] += den[j + width];
+        }
+    }
+    let (mut n, mut d) = (num[0], den[0]);
+    for (a, b) in w[full..].iter().zip(&r[full..]) {
         n += a * b;
         d += a;
     }
@@ -458,19 +481,23 @@ pub fn exp_nonpositive(x: f64) -> f64 {
     let t = xc * LOG2E + MAGIC;
     let k = t - MAGIC;
     let r = (xc - k * LN2_HI) - k * LN2_LO;
-    let mut p = 1.0 / 479_001_600.0;
-    p = p * r + 1.0 / 39_916_800.0;
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    // Degree-12 Taylor polynomial, evaluated as two interleaved Horner
+    // halves in r^2 (Estrin-like): same terms, shorter dependency chain.
+    let r2 = r * r;
+    let mut pe = 1.0 / 479_001_600.0; // r^12
+    pe = pe * r2 + 1.0 / 3_628_800.0; // r^10
+    pe = pe * r2 + 1.0 / 40_320.0; // r^8
+    pe = pe * r2 + 1.0 / 720.0; // r^6
+    pe = pe * r2 + 1.0 / 24.0; // r^4
+    pe = pe * r2 + 0.5; // r^2
+    pe = pe * r2 + 1.0; // r^0
+    let mut po = 1.0 / 39_916_800.0; // r^11
+    po = po * r2 + 1.0 / 362_880.0; // r^9
+    po = po * r2 + 1.0 / 5_040.0; // r^7
+    po = po * r2 + 1.0 / 120.0; // r^5
+    po = po * r2 + 1.0 / 6.0; // r^3
+    po = po * r2 + 1.0; // r^1
+    let p = pe + r * po;
     // k + 1023 into the exponent field: the low bits of t hold k.
     let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
     if x < -708.0 {
