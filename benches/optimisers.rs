@@ -8,7 +8,7 @@
 
 use nepso::functions::by_name;
 use nepso::optim::config::{Algorithm, EBest};
-use nepso::optim::{build_solver, run_to_end, MethodConfig, Solver, SwarmOptions};
+use nepso::optim::{build_solver, MethodConfig, Problem, Solver, SwarmOptions};
 use nepso::seed::run_rng;
 use std::hint::black_box;
 
@@ -24,6 +24,23 @@ fn thread_cpu_seconds() -> f64 {
     let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
     assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// One run: (total CPU seconds, of which in `evaluate_batch`, best value).
+fn timed_run(solver: &dyn Solver, problem: &dyn Problem, seed: u64) -> (f64, f64, f64) {
+    let start = thread_cpu_seconds();
+    let mut eval = 0.0;
+    let mut rng = run_rng(7, "bench", seed);
+    let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
+    while !solver.is_done(&state) {
+        let xs = solver.ask(&mut state, &mut rng);
+        let t = thread_cpu_seconds();
+        let evals = problem.evaluate_batch(&xs);
+        eval += thread_cpu_seconds() - t;
+        solver.tell(&mut state, evals, &mut rng);
+    }
+    let best = state.progress.best.map_or(0.0, |b| b.evaluation.value);
+    (thread_cpu_seconds() - start, eval, best)
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -69,19 +86,22 @@ fn main() {
         build_solver(&nepso, &per_particle).expect("valid"),
     ));
 
-    let mut times: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
+    let mut total: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
+    let mut own: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     let mut sink = 0.0;
     for round in 0..=rounds {
         for (j, (_, solver)) in methods.iter().enumerate() {
-            let t = thread_cpu_seconds();
+            let (mut t, mut e) = (0.0, 0.0);
             for r in 0..batch {
-                let mut rng = run_rng(7, "bench", r);
-                let s = run_to_end(solver.as_ref(), problem.as_ref(), &mut rng, |_| {});
-                sink += s.progress.best.map_or(0.0, |b| b.evaluation.value);
+                let (tt, te, best) = timed_run(solver.as_ref(), problem.as_ref(), r);
+                t += tt;
+                e += te;
+                sink += best;
             }
             // Round 0 warms caches and the allocator; it is not recorded.
             if round > 0 {
-                times[j].push((thread_cpu_seconds() - t) * 1e6 / batch as f64);
+                total[j].push(t * 1e6 / batch as f64);
+                own[j].push((t - e) * 1e6 / batch as f64);
             }
         }
     }
@@ -90,19 +110,26 @@ fn main() {
     println!(
         "Griewank-10D (eq. 25), 30 particles x 50 generations; thread CPU time, median of {rounds} rounds x {batch} runs"
     );
+    println!(
+        "  {:<32} {:>12} {:>14}",
+        "method", "us/run", "us/run w/o f()"
+    );
     let mut med = Vec::new();
     for (j, (name, _)) in methods.iter().enumerate() {
-        let m = median(&mut times[j]);
-        med.push(m);
-        println!("  {name:<32} {m:>10.1} us/run");
+        let m = median(&mut total[j]);
+        let o = median(&mut own[j]);
+        med.push((m, o));
+        println!("  {name:<32} {m:>12.1} {o:>14.1}");
     }
-    let canonical = med[0];
+    let (c, co) = med[0];
     println!(
-        "  ratio NEPSO / canonical PSO (default, e_best per swarm): {:.2}  (target <= 1.5; paper 3.55)",
-        med[4] / canonical
+        "  ratio NEPSO / canonical PSO, e_best per swarm (default): {:.2} per run, {:.2} without evaluations  (target <= 1.5; paper 3.55)",
+        med[4].0 / c,
+        med[4].1 / co
     );
     println!(
-        "  ratio NEPSO / canonical PSO (e_best per particle):       {:.2}",
-        med[7] / canonical
+        "  ratio NEPSO / canonical PSO, e_best per particle:        {:.2} per run, {:.2} without evaluations",
+        med[7].0 / c,
+        med[7].1 / co
     );
 }

@@ -246,3 +246,28 @@ fn checkpoint_round_trip_continues_identically() {
         assert_eq!(s, s2, "{alg:?}");
     }
 }
+
+#[test]
+fn dispatched_kernel_equals_portable_kernel_bit_for_bit() {
+    let mut rng = SearchRng::seed_from_u64(21);
+    for (dim, cap, n) in [(10, 300, 300), (3, 37, 20), (2, 300, 1000)] {
+        let mut repo = Repository::new(dim, cap);
+        for _ in 0..n {
+            let x: Vec<f64> = (0..dim).map(|_| rng.random()).collect();
+            repo.push(&x, rng.random::<f64>() * 1e3 - 5e2);
+        }
+        for h in [0.01, 0.1, 1.0] {
+            let mut q = Vec::new();
+            repo.kernel_coefficients(Bandwidth::Fixed, h, &mut q);
+            let mut base = Vec::new();
+            repo.prepare(&q, &mut base);
+            let samples: Vec<f64> = (0..10 * dim).map(|_| rng.random()).collect();
+            let (mut a, mut b) = (vec![0.0; 10], vec![0.0; 10]);
+            let mut scratch = Vec::new();
+            repo.estimate_many(&samples, &q, &base, &mut scratch, &mut a);
+            repo.estimate_many_portable(&samples, &q, &base, &mut scratch, &mut b);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a), bits(&b), "dim {dim}, h {h}");
+        }
+    }
+}

@@ -210,26 +210,44 @@ impl Repository {
         out: &mut [f64],
     ) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F (checked just above); same
-            // code and same bits as the portable copy (see below).
+        if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports AVX-512F and FMA (checked just above);
+            // same code and same bits as the portable copy (see below).
             unsafe { self.estimate_many_avx512(samples, q, base, scratch, out) };
             return;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above). The AVX2
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above). The
             // copy runs the same Rust code; Rust never fuses or reorders
-            // floating-point operations, so both copies give identical bits.
+            // floating-point operations on its own, and the explicit
+            // `mul_add`s are correctly rounded everywhere (hardware FMA here,
+            // libm's `fma` in the portable copy), so all copies give
+            // identical bits.
             unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) };
             return;
         }
         self.estimate_many_impl(samples, q, base, scratch, out);
     }
 
+    /// [`Repository::estimate_many`] without run-time dispatch (the portable
+    /// copy). Public so that a test can check that every copy gives the same
+    /// bits.
+    #[doc(hidden)]
+    pub fn estimate_many_portable(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        self.estimate_many_impl(samples, q, base, scratch, out);
+    }
+
     /// [`Repository::estimate_many`] compiled with AVX-512F enabled.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,fma")]
     fn estimate_many_avx512(
         &self,
         samples: &[f64],
@@ -243,7 +261,7 @@ impl Repository {
 
     /// [`Repository::estimate_many`] compiled with AVX2 enabled.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn estimate_many_avx2(
         &self,
         samples: &[f64],
@@ -287,7 +305,7 @@ impl Repository {
                 for (d, &a) in coef.iter().enumerate() {
                     let col = &self.coords[d * stride + t0..d * stride + t0 + BLOCK];
                     for j in 0..BLOCK {
-                        acc[j] -= a * col[j];
+                        acc[j] = (-a).mul_add(col[j], acc[j]);
                     }
                 }
                 e_all[t0..t0 + BLOCK].copy_from_slice(&acc);
@@ -478,26 +496,28 @@ pub fn exp_nonpositive(x: f64) -> f64 {
     // 1.5 * 2^52: adding it rounds to an integer held in the low bits.
     const MAGIC: f64 = 6_755_399_441_055_744.0;
     let xc = if x < -708.0 { -708.0 } else { x };
-    let t = xc * LOG2E + MAGIC;
+    let t = xc.mul_add(LOG2E, MAGIC);
     let k = t - MAGIC;
-    let r = (xc - k * LN2_HI) - k * LN2_LO;
+    let r = (-k).mul_add(LN2_LO, (-k).mul_add(LN2_HI, xc));
     // Degree-12 Taylor polynomial, evaluated as two interleaved Horner
     // halves in r^2 (Estrin-like): same terms, shorter dependency chain.
+    // `mul_add` is correctly rounded on every platform (one instruction
+    // where the CPU has FMA), so the value is still platform-independent.
     let r2 = r * r;
-    let mut pe = 1.0 / 479_001_600.0; // r^12
-    pe = pe * r2 + 1.0 / 3_628_800.0; // r^10
-    pe = pe * r2 + 1.0 / 40_320.0; // r^8
-    pe = pe * r2 + 1.0 / 720.0; // r^6
-    pe = pe * r2 + 1.0 / 24.0; // r^4
-    pe = pe * r2 + 0.5; // r^2
-    pe = pe * r2 + 1.0; // r^0
-    let mut po = 1.0 / 39_916_800.0; // r^11
-    po = po * r2 + 1.0 / 362_880.0; // r^9
-    po = po * r2 + 1.0 / 5_040.0; // r^7
-    po = po * r2 + 1.0 / 120.0; // r^5
-    po = po * r2 + 1.0 / 6.0; // r^3
-    po = po * r2 + 1.0; // r^1
-    let p = pe + r * po;
+    let mut pe: f64 = 1.0 / 479_001_600.0; // r^12
+    pe = pe.mul_add(r2, 1.0 / 3_628_800.0); // r^10
+    pe = pe.mul_add(r2, 1.0 / 40_320.0); // r^8
+    pe = pe.mul_add(r2, 1.0 / 720.0); // r^6
+    pe = pe.mul_add(r2, 1.0 / 24.0); // r^4
+    pe = pe.mul_add(r2, 0.5); // r^2
+    pe = pe.mul_add(r2, 1.0); // r^0
+    let mut po: f64 = 1.0 / 39_916_800.0; // r^11
+    po = po.mul_add(r2, 1.0 / 362_880.0); // r^9
+    po = po.mul_add(r2, 1.0 / 5_040.0); // r^7
+    po = po.mul_add(r2, 1.0 / 120.0); // r^5
+    po = po.mul_add(r2, 1.0 / 6.0); // r^3
+    po = po.mul_add(r2, 1.0); // r^1
+    let p = r.mul_add(po, pe);
     // k + 1023 into the exponent field: the low bits of t hold k.
     let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
     if x < -708.0 {

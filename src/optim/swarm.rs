@@ -171,16 +171,19 @@ pub fn handle_bound<D: Draws>(
         *v = 0.0;
         return;
     }
-    if *x >= lo && *x <= hi {
-        return;
-    }
     match mode {
+        // Branch-free: whether a particle hits the wall is data-dependent
+        // and would be mispredicted.
         BoundHandling::Clip => *x = x.clamp(lo, hi),
         BoundHandling::ClipZeroVelocity => {
+            let outside = *x < lo || *x > hi;
             *x = x.clamp(lo, hi);
-            *v = 0.0;
+            *v = if outside { 0.0 } else { *v };
         }
         BoundHandling::Reflect => {
+            if *x >= lo && *x <= hi {
+                return;
+            }
             if !x.is_finite() {
                 *x = x.clamp(lo, hi);
                 *v = -*v;
@@ -196,7 +199,11 @@ pub fn handle_bound<D: Draws>(
             *x = (lo + y * w).clamp(lo, hi);
             *v = -*v;
         }
-        BoundHandling::Random => *x = lo + rng.uniform01() * (hi - lo),
+        BoundHandling::Random => {
+            if *x < lo || *x > hi {
+                *x = lo + rng.uniform01() * (hi - lo);
+            }
+        }
     }
 }
 
