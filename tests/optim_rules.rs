@@ -186,3 +186,26 @@ fn table5_builds_every_algorithm() {
         assert!(nepso::optim::build_solver(&m, &SwarmOptions::default()).is_ok());
     }
 }
+
+#[test]
+fn nepso_eq17_plus_ebest_adds_a_third_term() {
+    // Eq. (17) with |randn| = 0.5, 2 | 1, 0.25 gives (-1.5, -1.5) (see
+    // variant3_eq17_ignores_old_velocity); then |randn| = 2 | 4 times
+    // (e_best - X) with e_best = (3, 3): (-1.5 + 2 * 2, -1.5 + 4 * 1) = (2.5, 2.5)
+    let mut v = [100.0, -100.0];
+    let u = Update::gaussian(RandomDraw::PerDimension);
+    u.apply(
+        &mut v,
+        &X,
+        &P,
+        &L,
+        &mut FixedDraws::new(vec![0.5, 2.0, 1.0, 0.25]),
+    );
+    u.add_term(
+        &mut v,
+        &X,
+        &[3.0, 3.0],
+        &mut FixedDraws::new(vec![2.0, 4.0]),
+    );
+    assert_eq!(v, [2.5, 2.5]);
+}

@@ -254,6 +254,18 @@ pub enum WhenFull {
     SwitchEq17,
 }
 
+/// Which velocity rule NEPSO uses while the repository is in use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NepsoRule {
+    /// Eq. (18) as printed: `|randn| (gbest - X) + |randn| (e_best - X)`.
+    Eq18,
+    /// Eq. (17) with the e_best term added ("based on ... (17) and the
+    /// e_best term is added to it"): `|randn| (pbest - X) + |randn| (gbest - X)
+    /// + |randn| (e_best - X)`.
+    Eq17PlusEbest,
+}
+
 /// Whether the initial (random) swarm uses one generation of the budget.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -305,6 +317,8 @@ pub struct SwarmOptions {
     pub e_best: EBest,
     /// NEPSO once the repository is full; default `keep_eq18`.
     pub when_full: WhenFull,
+    /// NEPSO's velocity rule; default `eq18`.
+    pub nepso_rule: NepsoRule,
 }
 
 impl Default for SwarmOptions {
@@ -322,6 +336,7 @@ impl Default for SwarmOptions {
             sampling: Sampling::Uniform,
             e_best: EBest::PerSwarm,
             when_full: WhenFull::KeepEq18,
+            nepso_rule: NepsoRule::Eq18,
         }
     }
 }

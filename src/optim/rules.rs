@@ -145,6 +145,31 @@ impl Update {
         }
     }
 
+    /// Add a third term `s3 (c - x)` with a factor drawn like the others
+    /// (per dimension or once): `nepso_rule = "eq17_plus_ebest"` adds
+    /// `|randn| (e_best - X)` to eq. (17) this way. Drawn after [`Update::apply`].
+    #[inline]
+    pub fn add_term<D: Draws>(&self, v: &mut [f64], x: &[f64], c: &[f64], rng: &mut D) {
+        let one = |rng: &mut D| match self.factors {
+            // The third factor of a uniform rule uses c2's range.
+            Factors::Uniform { c2, .. } => c2 * rng.uniform01(),
+            Factors::AbsNormal => rng.abs_normal(),
+        };
+        match self.draw {
+            RandomDraw::PerDimension => {
+                for d in 0..x.len() {
+                    v[d] += one(rng) * (c[d] - x[d]);
+                }
+            }
+            RandomDraw::PerParticle => {
+                let s3 = one(rng);
+                for d in 0..x.len() {
+                    v[d] += s3 * (c[d] - x[d]);
+                }
+            }
+        }
+    }
+
     /// The new velocity of one particle, written into `v` (which holds the
     /// old one on entry). All slices have the same length.
     #[inline]

@@ -4,7 +4,8 @@
 //! an [`Update`] (see `rules.rs`) and its two attractors.
 
 use super::config::{
-    BoundHandling, EBest, InitialVelocity, SwarmOptions, Topology, VelocityClamp, WhenFull,
+    BoundHandling, EBest, InitialVelocity, NepsoRule, SwarmOptions, Topology, VelocityClamp,
+    WhenFull,
 };
 use super::nepso::{KernelBuffers, Repository};
 use super::problem::{Bounds, Direction, Evaluation};
@@ -335,6 +336,9 @@ impl SwarmSolver {
             Rule::Nepso { .. } => Update::gaussian(o.random_draw),
         };
 
+        // Eq. (18) as printed, or eq. (17) with the e_best term added.
+        let eq18 = nepso_k.is_some() && o.nepso_rule == NepsoRule::Eq18;
+        let plus_ebest = nepso_k.is_some() && o.nepso_rule == NepsoRule::Eq17PlusEbest;
         let mut ebest_valid = false;
         for i in 0..s.n {
             // e_best: once per swarm (at particle 0) or for every particle.
@@ -370,7 +374,8 @@ impl SwarmSolver {
                     (i, false, l)
                 }
                 Rule::Variant2 { .. } | Rule::Variant3 => (i, false, g),
-                Rule::Nepso { .. } if nepso_k.is_some() && ebest_valid => (g, true, 0),
+                Rule::Nepso { .. } if eq18 && ebest_valid => (g, true, 0),
+                // eq. (17) (repository empty, switched, or eq17_plus_ebest).
                 Rule::Nepso { .. } => (i, false, g),
             };
             scratch.social.clear();
@@ -388,6 +393,14 @@ impl SwarmSolver {
                 &scratch.social,
                 rng,
             );
+            if plus_ebest && ebest_valid {
+                update.add_term(
+                    &mut s.velocities[x..rest],
+                    &s.positions[x..rest],
+                    &scratch.ebest,
+                    rng,
+                );
+            }
             for d in 0..dim {
                 let w = s.upper[d] - s.lower[d];
                 let v = &mut s.velocities[x + d];
