@@ -1,7 +1,9 @@
 //! Properties: whatever the rule, parameters and bound handling, positions
 //! stay inside the box and nothing becomes NaN.
 
-use nepso::optim::config::{BoundHandling, EBest, Sampling, SwarmOptions, VelocityClamp};
+use nepso::optim::config::{
+    BoundHandling, EBest, NepsoRule, Sampling, SwarmOptions, VelocityClamp,
+};
 use nepso::optim::problem::{Bounds, Direction};
 use nepso::optim::swarm::{Rule, SwarmSolver};
 use nepso::seed::SearchRng;
@@ -40,7 +42,8 @@ proptest! {
         bounds in bounds_strategy(),
         clamp in prop_oneof![Just(VelocityClamp::None), (0.01..2.0f64).prop_map(VelocityClamp::Fraction)],
         per_particle in any::<bool>(),
-        around in any::<bool>(),
+        sampling in prop_oneof![Just(Sampling::Uniform), Just(Sampling::AroundEntries), Just(Sampling::BoundingBox), Just(Sampling::Entries)],
+        plus in any::<bool>(),
         dim in 1..6usize,
         n in 2..12usize,
         seed in any::<u64>(),
@@ -51,7 +54,8 @@ proptest! {
             bounds,
             velocity_clamp: clamp,
             e_best: if per_particle { EBest::PerParticle } else { EBest::PerSwarm },
-            sampling: if around { Sampling::AroundEntries } else { Sampling::Uniform },
+            sampling,
+            nepso_rule: if plus { NepsoRule::Eq17PlusEbest } else { NepsoRule::Eq18 },
             ..SwarmOptions::default()
         };
         let solver = SwarmSolver::new(rule, n, 100, o);
