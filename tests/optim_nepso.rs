@@ -271,3 +271,38 @@ fn dispatched_kernel_equals_portable_kernel_bit_for_bit() {
         }
     }
 }
+
+/// Always fails: every evaluation is NaN, so every stored value is worst.
+struct AllFail(Bounds);
+impl Problem for AllFail {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn direction(&self) -> Direction {
+        Direction::Maximize
+    }
+    fn cost(&self, _: &[f64]) -> f64 {
+        f64::NAN
+    }
+}
+
+#[test]
+fn checkpoint_with_infinite_worst_values_reads_back() {
+    let p = AllFail(Bounds::uniform(2, 0.0, 1.0).unwrap());
+    let mut m = MethodConfig::table5(Algorithm::Nepso);
+    m.generations = 3;
+    let solver = build_solver(&m, &SwarmOptions::default()).unwrap();
+    let s = run_to_end(
+        solver.as_ref(),
+        &p,
+        &mut SearchRng::seed_from_u64(1),
+        |_| {},
+    );
+    assert_eq!(
+        s.progress.best.as_ref().unwrap().evaluation.value,
+        f64::NEG_INFINITY
+    );
+    let json = serde_json::to_string(&s).unwrap();
+    let back: nepso::optim::SolverState = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, s);
+}

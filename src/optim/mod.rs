@@ -11,6 +11,7 @@
 
 pub mod cmaes;
 pub mod config;
+pub mod float_serde;
 pub mod nepso;
 pub mod problem;
 pub mod random_search;

@@ -91,6 +91,7 @@ pub struct SwarmState {
     /// Personal best positions.
     pub pbest: Vec<f64>,
     /// Personal best values ([`Direction::worst`] until evaluated).
+    #[serde(with = "super::float_serde::vec")]
     pub pbest_value: Vec<f64>,
     /// Index of the particle whose pbest is the global best.
     pub gbest: usize,
