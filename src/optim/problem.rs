@@ -135,7 +135,9 @@ impl Bounds {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     /// The cost or fitness. Solvers replace a non-finite value by
-    /// [`Direction::worst`] before they store it.
+    /// [`Direction::worst`] before they store it. Serialised with
+    /// infinities spelled as strings, so a JSON checkpoint reads back.
+    #[serde(with = "super::float_serde::scalar")]
     pub value: f64,
     /// An optional short label carried along with the value, e.g. which
     /// fitness branch of the biped (eq. 27 or eq. 28) produced it, or why an
