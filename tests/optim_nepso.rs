@@ -306,3 +306,14 @@ fn checkpoint_with_infinite_worst_values_reads_back() {
     let back: nepso::optim::SolverState = serde_json::from_str(&json).unwrap();
     assert_eq!(back, s);
 }
+
+#[test]
+fn empty_repository_gives_no_estimate() {
+    let repo = Repository::new(2, 4);
+    let mut out = [7.0];
+    let mut scratch = Vec::new();
+    assert!(!repo.estimate_many(&[0.5, 0.5], &[1.0, 1.0], &[], &mut scratch, &mut out));
+    assert_eq!(out, [7.0]);
+    repo.estimate_many_portable(&[0.5, 0.5], &[1.0, 1.0], &[], &mut scratch, &mut out);
+    assert_eq!(out, [7.0]);
+}

@@ -200,7 +200,8 @@ impl Repository {
     /// it degrades to the value of the nearest entry (the average of tied
     /// entries). The repository never holds a non-finite value, so the
     /// estimate is finite unless values near f64::MAX overflow the sum; then
-    /// the nearest entry's value is returned. Must not be called empty.
+    /// the nearest entry's value is returned. On an empty repository `out`
+    /// is left untouched and `false` is returned.
     pub fn estimate_many(
         &self,
         samples: &[f64],
@@ -208,13 +209,16 @@ impl Repository {
         base: &[f64],
         scratch: &mut Vec<f64>,
         out: &mut [f64],
-    ) {
+    ) -> bool {
+        if self.len == 0 {
+            return false;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU supports AVX-512F and FMA (checked just above);
             // same code and same bits as the portable copy (see below).
             unsafe { self.estimate_many_avx512(samples, q, base, scratch, out) };
-            return;
+            return true;
         }
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
@@ -225,9 +229,10 @@ impl Repository {
             // libm's `fma` in the portable copy), so all copies give
             // identical bits.
             unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) };
-            return;
+            return true;
         }
         self.estimate_many_impl(samples, q, base, scratch, out);
+        true
     }
 
     /// [`Repository::estimate_many`] without run-time dispatch (the portable
@@ -242,6 +247,9 @@ impl Repository {
         scratch: &mut Vec<f64>,
         out: &mut [f64],
     ) {
+        if self.len == 0 {
+            return;
+        }
         self.estimate_many_impl(samples, q, base, scratch, out);
     }
 
