@@ -10,7 +10,7 @@ use super::rules::Draws;
 use super::solver::{InnerState, Progress, Solver, SolverState};
 use super::swarm::{sanitize, update_progress};
 use crate::seed::SearchRng;
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use nalgebra::{DMatrix, SymmetricEigen};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -102,12 +102,21 @@ impl CmaEs {
     }
 }
 
-/// `B` and `D` (square roots of the eigenvalues, floored) of a covariance.
-fn eigen(cov: &[f64], n: usize) -> (DMatrix<f64>, DVector<f64>) {
+/// `B` (row-major, columns are eigenvectors) and `D` (square roots of the
+/// eigenvalues, floored) of a covariance. The products below are plain
+/// loops, not nalgebra's (which dispatches to SIMD/FMA kernels at run time),
+/// so CMA-ES gives the same bits on every CPU.
+fn eigen(cov: &[f64], n: usize) -> (Vec<f64>, Vec<f64>) {
     let c = DMatrix::from_row_slice(n, n, cov);
     let e = SymmetricEigen::new(c);
-    let d = e.eigenvalues.map(|l| l.max(1e-30).sqrt());
-    (e.eigenvectors, d)
+    let d = e.eigenvalues.iter().map(|l| l.max(1e-30).sqrt()).collect();
+    let mut b = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            b[i * n + j] = e.eigenvectors[(i, j)];
+        }
+    }
+    (b, d)
 }
 
 fn state_mut(state: &mut SolverState) -> &mut CmaState {
@@ -153,16 +162,20 @@ impl Solver for CmaEs {
         let n = s.mean.len();
         let (b, d) = eigen(&s.cov, n);
         s.candidates.clear();
-        let mut z = DVector::zeros(n);
+        let mut z = vec![0.0; n];
         let mut out = Vec::with_capacity(self.lambda);
         for _ in 0..self.lambda {
             for zi in z.iter_mut() {
                 *zi = rng.sample(StandardNormal);
             }
-            let y = &b * z.component_mul(&d);
             let mut x = Vec::with_capacity(n);
             for i in 0..n {
-                let u = (s.mean[i] + s.sigma * y[i]).clamp(0.0, 1.0);
+                // y = B (D z)
+                let mut y = 0.0;
+                for j in 0..n {
+                    y += b[i * n + j] * d[j] * z[j];
+                }
+                let u = (s.mean[i] + s.sigma * y).clamp(0.0, 1.0);
                 s.candidates.push(u);
                 x.push(s.lower[i] + u * (s.upper[i] - s.lower[i]));
             }
@@ -203,48 +216,73 @@ impl Solver for CmaEs {
             .collect();
         update_progress(progress, s.direction, n, &real, evaluations);
 
-        let old = DVector::from_vec(s.mean.clone());
-        let ys: Vec<DVector<f64>> = order[..p.mu]
+        let old = &s.mean;
+        let ys: Vec<Vec<f64>> = order[..p.mu]
             .iter()
-            .map(|&k| (DVector::from_row_slice(&s.candidates[k * n..(k + 1) * n]) - &old) / s.sigma)
+            .map(|&k| {
+                (0..n)
+                    .map(|i| (s.candidates[k * n + i] - old[i]) / s.sigma)
+                    .collect()
+            })
             .collect();
-        let mut yw = DVector::zeros(n);
+        let mut yw = vec![0.0; n];
         for (w, y) in p.weights.iter().zip(&ys) {
-            yw += y * *w;
+            for i in 0..n {
+                yw[i] += w * y[i];
+            }
         }
-        let mean = &old + &yw * s.sigma;
+        let mean: Vec<f64> = (0..n).map(|i| old[i] + s.sigma * yw[i]).collect();
+        // C^(-1/2) yw = B D^-1 B^T yw
         let (b, d) = eigen(&s.cov, n);
-        let inv_sqrt = &b * DMatrix::from_diagonal(&d.map(|x| 1.0 / x)) * b.transpose();
-        let mut ps = DVector::from_vec(s.ps.clone());
-        ps = ps * (1.0 - p.cs) + (&inv_sqrt * &yw) * (p.cs * (2.0 - p.cs) * p.mueff).sqrt();
+        let mut bt_yw = vec![0.0; n];
+        for j in 0..n {
+            for i in 0..n {
+                bt_yw[j] += b[i * n + j] * yw[i];
+            }
+            bt_yw[j] /= d[j];
+        }
+        let cs_f = (p.cs * (2.0 - p.cs) * p.mueff).sqrt();
+        let mut ps = s.ps.clone();
+        for i in 0..n {
+            let mut v = 0.0;
+            for j in 0..n {
+                v += b[i * n + j] * bt_yw[j];
+            }
+            ps[i] = (1.0 - p.cs) * ps[i] + cs_f * v;
+        }
         let g = (s.updates + 1) as f64;
-        let norm_ps = ps.norm();
+        let norm_ps = ps.iter().map(|v| v * v).sum::<f64>().sqrt();
         let hsig = norm_ps / (1.0 - (1.0 - p.cs).powf(2.0 * g)).sqrt() / p.chi_n
             < 1.4 + 2.0 / (n as f64 + 1.0);
         let hs = if hsig { 1.0 } else { 0.0 };
-        let mut pc = DVector::from_vec(s.pc.clone());
-        pc = pc * (1.0 - p.cc) + &yw * (hs * (p.cc * (2.0 - p.cc) * p.mueff).sqrt());
-        let c = DMatrix::from_row_slice(n, n, &s.cov);
-        let mut rank_mu = DMatrix::zeros(n, n);
-        for (w, y) in p.weights.iter().zip(&ys) {
-            rank_mu += (y * y.transpose()) * *w;
+        let cc_f = hs * (p.cc * (2.0 - p.cc) * p.mueff).sqrt();
+        let pc: Vec<f64> = (0..n)
+            .map(|i| (1.0 - p.cc) * s.pc[i] + cc_f * yw[i])
+            .collect();
+        let keep = 1.0 - p.c1 - p.cmu + p.c1 * (1.0 - hs) * p.cc * (2.0 - p.cc);
+        let mut new_c = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                let mut rank_mu = 0.0;
+                for (w, y) in p.weights.iter().zip(&ys) {
+                    rank_mu += w * y[i] * y[j];
+                }
+                let v = keep * 0.5 * (s.cov[i * n + j] + s.cov[j * n + i])
+                    + p.c1 * pc[i] * pc[j]
+                    + p.cmu * rank_mu;
+                // Symmetric by construction.
+                new_c[i * n + j] = v;
+                new_c[j * n + i] = v;
+            }
         }
-        let new_c = &c * (1.0 - p.c1 - p.cmu)
-            + (&pc * pc.transpose() + &c * ((1.0 - hs) * p.cc * (2.0 - p.cc))) * p.c1
-            + rank_mu * p.cmu;
-        let new_c = (&new_c + new_c.transpose()) * 0.5;
         let sigma = s.sigma * ((p.cs / p.damps) * (norm_ps / p.chi_n - 1.0)).exp();
         let ok = new_c.iter().all(|v| v.is_finite()) && sigma.is_finite() && sigma > 0.0;
         if ok {
-            for i in 0..n {
-                for j in 0..n {
-                    s.cov[i * n + j] = new_c[(i, j)];
-                }
-            }
+            s.cov = new_c;
             // The box is [0, 1]^n: a step beyond its size is meaningless.
             s.sigma = sigma.min(1.0);
-            s.ps = ps.iter().copied().collect();
-            s.pc = pc.iter().copied().collect();
+            s.ps = ps;
+            s.pc = pc;
         }
         s.mean = mean.iter().map(|m| m.clamp(0.0, 1.0)).collect();
         s.updates += 1;
