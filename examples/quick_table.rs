@@ -32,17 +32,24 @@ fn main() -> anyhow::Result<()> {
             let m = MethodConfig::table5(alg);
             let solver = build_solver(&m, &options)?;
             let mut sum = 0.0;
+            // Bests that are exactly 0.0: on these functions that means a
+            // particle sat exactly on the optimum (see the velocity_clamp
+            // notes in docs/interpretations/optim.md).
+            let mut exact = 0;
             let t = std::time::Instant::now();
             for r in 0..runs {
                 let mut rng = run_rng(2024, &m.name, r);
                 let s = run_to_end(solver.as_ref(), f.as_ref(), &mut rng, |_| {});
-                sum += s.progress.best.expect("evaluated").evaluation.value;
+                let v = s.progress.best.expect("evaluated").evaluation.value;
+                sum += v;
+                exact += usize::from(v == 0.0);
             }
             let us = t.elapsed().as_secs_f64() * 1e6 / runs as f64;
             println!(
-                "  {:<30} mean best {:>14.8}  {:>9.1} us/run",
+                "  {:<30} mean best {:>14.8}  exact 0: {:>3}  {:>9.1} us/run",
                 m.name,
                 sum / runs as f64,
+                exact,
                 us
             );
         }

@@ -209,3 +209,29 @@ fn nepso_eq17_plus_ebest_adds_a_third_term() {
     );
     assert_eq!(v, [2.5, 2.5]);
 }
+
+#[test]
+fn default_clamp_keeps_the_centre_off_the_wall_to_wall_lattice() {
+    // With `clip`, a particle on the wall of [-100, 100] moving at exactly
+    // Vmax = f * 200 visits 100 - k * 200 f. For f = 0.5 that is 0, the
+    // optimum of Sphere/Griewank/Rastrigin: an artefact the default avoids.
+    let mut r = FixedDraws::new(vec![0.5]);
+    let walk = |f: f64, r: &mut FixedDraws| {
+        let (mut x, mut hit) = (100.0, false);
+        for _ in 0..20 {
+            let mut v = clamp_velocity(-1e9, VelocityClamp::Fraction(f), 200.0);
+            x += v;
+            handle_bound(BoundHandling::Clip, &mut x, &mut v, -100.0, 100.0, r);
+            hit |= x == 0.0;
+        }
+        hit
+    };
+    assert!(walk(0.5, &mut r), "0.5 lands on the centre (the artefact)");
+    let VelocityClamp::Fraction(f) = SwarmOptions::default().velocity_clamp else {
+        panic!("the default has a clamp");
+    };
+    assert!(
+        !walk(f, &mut r),
+        "the default clamp {f} must not land on the centre"
+    );
+}

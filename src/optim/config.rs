@@ -294,8 +294,10 @@ pub enum InitialVelocity {
 pub struct SwarmOptions {
     /// Bound handling; default `clip`.
     pub bounds: BoundHandling,
-    /// Velocity limit; default `0.5` of the width (Vmax = Xmax on a box
-    /// symmetric about 0).
+    /// Velocity limit; default `0.2` of the width. Not 0.5 (Vmax = Xmax): with
+    /// clipping, a particle on a wall moving at exactly Vmax = half the width
+    /// lands exactly on the centre of the box, which is the optimum of
+    /// Sphere, Griewank and Rastrigin (an artefact, see the docs).
     pub velocity_clamp: VelocityClamp,
     /// Local-best neighbourhood; default `ring`.
     pub topology: Topology,
@@ -325,7 +327,7 @@ impl Default for SwarmOptions {
     fn default() -> Self {
         SwarmOptions {
             bounds: BoundHandling::Clip,
-            velocity_clamp: VelocityClamp::Fraction(0.5),
+            velocity_clamp: VelocityClamp::Fraction(0.2),
             topology: Topology::Ring,
             ring_radius: 1,
             random_draw: RandomDraw::PerDimension,
