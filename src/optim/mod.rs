@@ -8,6 +8,28 @@
 //! * [`nepso`]: the experience repository, kernel smoother (22), e_best (19–21);
 //! * [`cmaes`], [`random_search`]: baselines NOT from the paper;
 //! * [`config`]: scenario-facing method parameters and interpretation options.
+//!
+//! Using it on your own problem:
+//!
+//! ```
+//! use nepso::optim::{build_solver, run_to_end, Algorithm, Bounds, Direction, MethodConfig,
+//!                    Problem, SwarmOptions};
+//!
+//! struct Shifted(Bounds);
+//! impl Problem for Shifted {
+//!     fn bounds(&self) -> &Bounds { &self.0 }
+//!     fn direction(&self) -> Direction { Direction::Minimize }
+//!     fn cost(&self, x: &[f64]) -> f64 { x.iter().map(|v| (v - 1.0).powi(2)).sum() }
+//! }
+//!
+//! let problem = Shifted(Bounds::uniform(4, -5.0, 5.0).unwrap());
+//! let method = MethodConfig::table5(Algorithm::Variant3); // swarm 30, 50 generations
+//! let solver = build_solver(&method, &SwarmOptions::default()).unwrap();
+//! let mut rng = nepso::seed::run_rng(42, &method.name, 0);
+//! let state = run_to_end(solver.as_ref(), &problem, &mut rng, |_| {});
+//! assert_eq!(state.progress.evaluations, 50 * 30);
+//! assert!(state.progress.best.unwrap().evaluation.value < 1e-3);
+//! ```
 
 pub mod cmaes;
 pub mod config;
