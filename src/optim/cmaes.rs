@@ -34,6 +34,10 @@ pub struct CmaState {
     pub ps: Vec<f64>,
     /// Evolution path of C.
     pub pc: Vec<f64>,
+    /// Eigenvectors of `cov` (row-major, as columns), from the last ask.
+    pub basis: Vec<f64>,
+    /// Square roots of the eigenvalues of `cov`, from the last ask.
+    pub scales: Vec<f64>,
     /// Candidates of the last ask (normalised, repaired), flat.
     pub candidates: Vec<f64>,
     /// Completed updates.
@@ -149,6 +153,8 @@ impl Solver for CmaEs {
                 cov,
                 ps: vec![0.0; n],
                 pc: vec![0.0; n],
+                basis: Vec::new(),
+                scales: Vec::new(),
                 candidates: Vec::new(),
                 updates: 0,
                 pending: false,
@@ -162,6 +168,8 @@ impl Solver for CmaEs {
         let n = s.mean.len();
         let (b, d) = eigen(&s.cov, n);
         s.candidates.clear();
+        s.basis.clone_from(&b);
+        s.scales.clone_from(&d);
         let mut z = vec![0.0; n];
         let mut out = Vec::with_capacity(self.lambda);
         for _ in 0..self.lambda {
@@ -232,8 +240,9 @@ impl Solver for CmaEs {
             }
         }
         let mean: Vec<f64> = (0..n).map(|i| old[i] + s.sigma * yw[i]).collect();
-        // C^(-1/2) yw = B D^-1 B^T yw
-        let (b, d) = eigen(&s.cov, n);
+        // C^(-1/2) yw = B D^-1 B^T yw, with C's decomposition from the ask
+        // (C has not changed since).
+        let (b, d) = (&s.basis, &s.scales);
         let mut bt_yw = vec![0.0; n];
         for j in 0..n {
             for i in 0..n {
