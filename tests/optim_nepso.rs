@@ -246,3 +246,74 @@ fn checkpoint_round_trip_continues_identically() {
         assert_eq!(s, s2, "{alg:?}");
     }
 }
+
+#[test]
+fn dispatched_kernel_equals_portable_kernel_bit_for_bit() {
+    let mut rng = SearchRng::seed_from_u64(21);
+    for (dim, cap, n) in [(10, 300, 300), (3, 37, 20), (2, 300, 1000)] {
+        let mut repo = Repository::new(dim, cap);
+        for _ in 0..n {
+            let x: Vec<f64> = (0..dim).map(|_| rng.random()).collect();
+            repo.push(&x, rng.random::<f64>() * 1e3 - 5e2);
+        }
+        for h in [0.01, 0.1, 1.0] {
+            let mut q = Vec::new();
+            repo.kernel_coefficients(Bandwidth::Fixed, h, &mut q);
+            let mut base = Vec::new();
+            repo.prepare(&q, &mut base);
+            let samples: Vec<f64> = (0..10 * dim).map(|_| rng.random()).collect();
+            let (mut a, mut b) = (vec![0.0; 10], vec![0.0; 10]);
+            let mut scratch = Vec::new();
+            repo.estimate_many(&samples, &q, &base, &mut scratch, &mut a);
+            repo.estimate_many_portable(&samples, &q, &base, &mut scratch, &mut b);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a), bits(&b), "dim {dim}, h {h}");
+        }
+    }
+}
+
+/// Always fails: every evaluation is NaN, so every stored value is worst.
+struct AllFail(Bounds);
+impl Problem for AllFail {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn direction(&self) -> Direction {
+        Direction::Maximize
+    }
+    fn cost(&self, _: &[f64]) -> f64 {
+        f64::NAN
+    }
+}
+
+#[test]
+fn checkpoint_with_infinite_worst_values_reads_back() {
+    let p = AllFail(Bounds::uniform(2, 0.0, 1.0).unwrap());
+    let mut m = MethodConfig::table5(Algorithm::Nepso);
+    m.generations = 3;
+    let solver = build_solver(&m, &SwarmOptions::default()).unwrap();
+    let s = run_to_end(
+        solver.as_ref(),
+        &p,
+        &mut SearchRng::seed_from_u64(1),
+        |_| {},
+    );
+    assert_eq!(
+        s.progress.best.as_ref().unwrap().evaluation.value,
+        f64::NEG_INFINITY
+    );
+    let json = serde_json::to_string(&s).unwrap();
+    let back: nepso::optim::SolverState = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, s);
+}
+
+#[test]
+fn empty_repository_gives_no_estimate() {
+    let repo = Repository::new(2, 4);
+    let mut out = [7.0];
+    let mut scratch = Vec::new();
+    assert!(!repo.estimate_many(&[0.5, 0.5], &[1.0, 1.0], &[], &mut scratch, &mut out));
+    assert_eq!(out, [7.0]);
+    repo.estimate_many_portable(&[0.5, 0.5], &[1.0, 1.0], &[], &mut scratch, &mut out);
+    assert_eq!(out, [7.0]);
+}

@@ -228,6 +228,10 @@ pub enum Sampling {
     AroundEntries,
     /// Uniform in the bounding box of the repository's entries.
     BoundingBox,
+    /// K repository entries drawn uniformly (with replacement): e_best is
+    /// then "selected from the experience repository" (Section 4.2) by its
+    /// smoothed value, like a tournament selection (Section 4.3).
+    Entries,
 }
 
 /// Whether e_best is estimated once per generation or per particle.
@@ -248,6 +252,18 @@ pub enum WhenFull {
     KeepEq18,
     /// Switch to eq. (17) (the Gaussian swarm) for the rest of the run.
     SwitchEq17,
+}
+
+/// Which velocity rule NEPSO uses while the repository is in use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NepsoRule {
+    /// Eq. (18) as printed: `|randn| (gbest - X) + |randn| (e_best - X)`.
+    Eq18,
+    /// Eq. (17) with the e_best term added ("based on ... (17) and the
+    /// e_best term is added to it"): `|randn| (pbest - X) + |randn| (gbest - X)
+    /// + |randn| (e_best - X)`.
+    Eq17PlusEbest,
 }
 
 /// Whether the initial (random) swarm uses one generation of the budget.
@@ -278,8 +294,10 @@ pub enum InitialVelocity {
 pub struct SwarmOptions {
     /// Bound handling; default `clip`.
     pub bounds: BoundHandling,
-    /// Velocity limit; default `0.5` of the width (Vmax = Xmax on a box
-    /// symmetric about 0).
+    /// Velocity limit; default `0.2` of the width. Not 0.5 (Vmax = Xmax): with
+    /// clipping, a particle on a wall moving at exactly Vmax = half the width
+    /// lands exactly on the centre of the box, which is the optimum of
+    /// Sphere, Griewank and Rastrigin (an artefact, see the docs).
     pub velocity_clamp: VelocityClamp,
     /// Local-best neighbourhood; default `ring`.
     pub topology: Topology,
@@ -301,13 +319,15 @@ pub struct SwarmOptions {
     pub e_best: EBest,
     /// NEPSO once the repository is full; default `keep_eq18`.
     pub when_full: WhenFull,
+    /// NEPSO's velocity rule; default `eq18`.
+    pub nepso_rule: NepsoRule,
 }
 
 impl Default for SwarmOptions {
     fn default() -> Self {
         SwarmOptions {
             bounds: BoundHandling::Clip,
-            velocity_clamp: VelocityClamp::Fraction(0.5),
+            velocity_clamp: VelocityClamp::Fraction(0.2),
             topology: Topology::Ring,
             ring_radius: 1,
             random_draw: RandomDraw::PerDimension,
@@ -318,6 +338,7 @@ impl Default for SwarmOptions {
             sampling: Sampling::Uniform,
             e_best: EBest::PerSwarm,
             when_full: WhenFull::KeepEq18,
+            nepso_rule: NepsoRule::Eq18,
         }
     }
 }
