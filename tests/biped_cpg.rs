@@ -20,7 +20,10 @@ fn period_matches_matsuoka_and_scales_with_tau1() {
     for tau1 in [lo, 0.04, 0.1, 0.2, hi] {
         let (t, _) = measure_free(&k, tau1, 1.0, 0.001, 60.0 * tau1).expect("oscillates");
         let expect = matsuoka_period(&k, tau1);
-        assert!((t / expect - 1.0).abs() < 0.03, "tau1 {tau1}: period {t} vs {expect}");
+        assert!(
+            (t / expect - 1.0).abs() < 0.03,
+            "tau1 {tau1}: period {t} vs {expect}"
+        );
         // The equations are invariant under t -> t / tau1 at a fixed
         // tau2/tau1: the period is proportional to tau1.
         let r = t / tau1;
@@ -39,7 +42,11 @@ fn amplitude_is_proportional_to_c() {
     let (_, a1) = measure_free(&k, 0.05, 1.0, 0.001, 3.0).unwrap();
     for c in [0.01, 0.3, 1.5 * std::f64::consts::PI] {
         let (_, a) = measure_free(&k, 0.05, c, 0.001, 3.0).unwrap();
-        assert!((a / (a1 * c) - 1.0).abs() < 1e-9, "c {c}: {a} vs {}", a1 * c);
+        assert!(
+            (a / (a1 * c) - 1.0).abs() < 1e-9,
+            "c {c}: {a} vs {}",
+            a1 * c
+        );
     }
     // And nonzero: about c (peak-to-peak of [x1]+ - [x2]+).
     assert!(a1 > 0.5 && a1 < 1.5, "{a1}");
@@ -48,11 +55,17 @@ fn amplitude_is_proportional_to_c() {
 #[test]
 fn no_oscillation_outside_matsuokas_region() {
     // omega < 1 + tau1/tau2: a stable equilibrium.
-    let weak = MatsuokaConstants { omega: 1.2, ..Default::default() };
+    let weak = MatsuokaConstants {
+        omega: 1.2,
+        ..Default::default()
+    };
     assert!(!weak.oscillates());
     assert!(measure_free(&weak, 0.05, 1.0, 0.001, 5.0).is_none());
     // omega > 1 + beta: one neuron wins for good.
-    let strong = MatsuokaConstants { omega: 4.0, ..Default::default() };
+    let strong = MatsuokaConstants {
+        omega: 4.0,
+        ..Default::default()
+    };
     assert!(!strong.oscillates());
     assert!(measure_free(&strong, 0.05, 1.0, 0.001, 5.0).is_none());
     // c = 0: silent.
@@ -120,7 +133,12 @@ fn coupled_joint_locks_to_centre_frequency() {
     }
     assert!(cc.len() >= 3 && cj.len() >= 3, "{} {}", cc.len(), cj.len());
     let per = |v: &Vec<usize>| (v[v.len() - 1] - v[0]) as f64 / (v.len() - 1) as f64;
-    assert!((per(&cc) / per(&cj) - 1.0).abs() < 0.02, "{} vs {}", per(&cc), per(&cj));
+    assert!(
+        (per(&cc) / per(&cj) - 1.0).abs() < 0.02,
+        "{} vs {}",
+        per(&cc),
+        per(&cj)
+    );
 }
 
 #[test]

@@ -26,12 +26,19 @@ fn standing_pose_matches_link_lengths() {
     let r = Robot::build(&spec, &world_settings(&cfg)).unwrap();
     let eps = 1e-12;
     for leg in 0..2 {
-        let (hip, knee, ankle) = (r.anchor(3 * leg), r.anchor(3 * leg + 1), r.anchor(3 * leg + 2));
+        let (hip, knee, ankle) = (
+            r.anchor(3 * leg),
+            r.anchor(3 * leg + 1),
+            r.anchor(3 * leg + 2),
+        );
         assert!((hip[1] - (m.l1 + m.l2 + m.l3)).abs() < eps);
         assert!((knee[1] - (m.l1 + m.l2)).abs() < eps);
         assert!((ankle[1] - m.l1).abs() < eps);
         let s = if leg == 0 { -1.0 } else { 1.0 };
-        assert!((hip[2] - s * m.l4).abs() < eps, "l4 is half the hip spacing");
+        assert!(
+            (hip[2] - s * m.l4).abs() < eps,
+            "l4 is half the hip spacing"
+        );
     }
     let torso = r.world.position(r.bodies[body::WAIST]);
     assert!((torso[1] - (m.l1 + m.l2 + m.l3 + m.torso_above_hip)).abs() < eps);
@@ -65,7 +72,11 @@ fn positive_angles_follow_the_documented_convention() {
             r.world.set_position(*b, [p[0], p[1] + 1.0, p[2]]).unwrap();
         }
         // Target: knee flexion is negative, all other DOFs +0.2.
-        let target = if JOINTS[dof].ends_with("knee") { -0.2 } else { 0.2 };
+        let target = if JOINTS[dof].ends_with("knee") {
+            -0.2
+        } else {
+            0.2
+        };
         for _ in 0..300 {
             let (a, rt) = r.dof_state();
             let mut tq = [0.0; 10];
@@ -77,7 +88,12 @@ fn positive_angles_follow_the_documented_convention() {
             r.world.step(0.001).unwrap();
         }
         let (a, _) = r.dof_state();
-        assert!((a[dof] - target).abs() < 0.05, "{}: {}", JOINTS[dof], a[dof]);
+        assert!(
+            (a[dof] - target).abs() < 0.05,
+            "{}: {}",
+            JOINTS[dof],
+            a[dof]
+        );
         // Which body is the child, and which world axis should it turn about
         // relative to the parent?
         let leg = dof / 5;
@@ -98,7 +114,11 @@ fn positive_angles_follow_the_documented_convention() {
                 rel[i][j] = (0..3).map(|k| rp[k][i] * rc[k][j]).sum();
             }
         }
-        let w = [rel[2][1] - rel[1][2], rel[0][2] - rel[2][0], rel[1][0] - rel[0][1]];
+        let w = [
+            rel[2][1] - rel[1][2],
+            rel[0][2] - rel[2][0],
+            rel[1][0] - rel[0][1],
+        ];
         let along: f64 = (0..3).map(|i| w[i] * axis[i]).sum::<f64>() / 2.0;
         assert!(
             (along - target.sin()).abs() < 0.06,
@@ -111,13 +131,22 @@ fn positive_angles_follow_the_documented_convention() {
 
 #[test]
 fn zero_amplitude_stands() {
-    let cfg = BipedConfig { isolate: false, ..Default::default() };
+    let cfg = BipedConfig {
+        isolate: false,
+        ..Default::default()
+    };
     let p = BipedProblem::new(cfg).unwrap();
     let x: Vec<f64> = p
         .space()
         .specs()
         .iter()
-        .map(|s| if s.lower <= 0.0 && s.upper >= 0.0 { 0.0 } else { s.lower })
+        .map(|s| {
+            if s.lower <= 0.0 && s.upper >= 0.0 {
+                0.0
+            } else {
+                s.lower
+            }
+        })
         .collect();
     let o = p.outcome_in_process(&x, None);
     assert_eq!(o.tag, "eq28", "{o:?}");

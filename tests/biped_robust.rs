@@ -6,18 +6,30 @@ use nepso::optim::Problem;
 use rand::{Rng, SeedableRng};
 
 fn check(tau1: Tau1Range, n_random: usize, n_corners: usize, seed: u64) {
-    let cfg = BipedConfig { isolate: false, tau1_range: tau1, ..Default::default() };
+    let cfg = BipedConfig {
+        isolate: false,
+        tau1_range: tau1,
+        ..Default::default()
+    };
     let failure = cfg.fitness.failure_fitness;
     let p = BipedProblem::new(cfg).unwrap();
     let (lo, hi) = (p.bounds().lower().to_vec(), p.bounds().upper().to_vec());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut xs: Vec<Vec<f64>> = (0..n_random)
-        .map(|_| (0..lo.len()).map(|i| rng.random_range(lo[i]..=hi[i])).collect())
+        .map(|_| {
+            (0..lo.len())
+                .map(|i| rng.random_range(lo[i]..=hi[i]))
+                .collect()
+        })
         .collect();
     xs.push(lo.clone());
     xs.push(hi.clone());
     for _ in 0..n_corners {
-        xs.push((0..lo.len()).map(|i| if rng.random::<bool>() { lo[i] } else { hi[i] }).collect());
+        xs.push(
+            (0..lo.len())
+                .map(|i| if rng.random::<bool>() { lo[i] } else { hi[i] })
+                .collect(),
+        );
     }
     let evs = p.evaluate_batch(&xs);
     assert_eq!(evs.len(), xs.len());

@@ -9,7 +9,7 @@
 
 use super::config::{BipedConfig, Stepper};
 use super::fitness::Measurements;
-use super::model::{body, Robot, WorldSettings};
+use super::model::{body, joint_torques, Robot, WorldSettings};
 use super::trajectory::{Trajectory, TrajectoryRow};
 use crate::cpg::{CpgNetwork, CpgParams};
 use crate::ode::SurfaceParams;
@@ -72,7 +72,18 @@ pub fn pd_torque(kp: f64, kv: f64, limit: f64, target: f64, angle: f64, rate: f6
 pub fn run_episode(
     cfg: &BipedConfig,
     p: &CpgParams,
+    traj: Option<&mut Trajectory>,
+) -> Result<Measurements, EpisodeError> {
+    run_episode_logged(cfg, p, traj, None)
+}
+
+/// [`run_episode`], also logging the per-joint torques applied at every
+/// step (for the parity test with the C reference).
+pub fn run_episode_logged(
+    cfg: &BipedConfig,
+    p: &CpgParams,
     mut traj: Option<&mut Trajectory>,
+    mut torque_log: Option<&mut Vec<[[f64; 2]; 6]>>,
 ) -> Result<Measurements, EpisodeError> {
     let spec = cfg.model.spec();
     let mut robot = Robot::build(&spec, &world_settings(cfg))
@@ -102,8 +113,12 @@ pub fn run_episode(
         for i in 0..10 {
             torques[i] = pd_torque(c.kp, c.kv, c.torque_limit, targets[i], angles[i], rates[i]);
         }
+        let per_joint = joint_torques(&torques);
+        if let Some(log) = torque_log.as_deref_mut() {
+            log.push(per_joint);
+        }
         robot
-            .apply_torques(&torques)
+            .apply_joint_torques(&per_joint)
             .map_err(|e| EpisodeError::Rejected(e.to_string()))?;
         let stepped = match cfg.sim.stepper {
             Stepper::World => robot.world.step(dt),

@@ -170,6 +170,16 @@ pub const DOF_MAP: [(usize, usize); 10] = [
     (5, 1),
 ];
 
+/// The ten DOF torques regrouped per joint (hinge: first entry; universal:
+/// axis 1, axis 2), joints in [`ModelSpec::joints`] order.
+pub fn joint_torques(t: &[f64; 10]) -> [[f64; 2]; 6] {
+    let mut per_joint = [[0.0f64; 2]; 6];
+    for (k, &(j, ax)) in DOF_MAP.iter().enumerate() {
+        per_joint[j][ax] = t[k];
+    }
+    per_joint
+}
+
 /// Body indices.
 pub mod body {
     /// Waist / torso.
@@ -197,6 +207,77 @@ pub struct ModelSpec {
     pub geoms: Vec<GeomSpec>,
     /// Joints in creation order: per leg (left, then right) hip, knee, ankle.
     pub joints: Vec<JointSpec>,
+}
+
+impl ModelSpec {
+    /// The flat description `csrc/biped_ref.c` reads (layout documented
+    /// there), world settings first.
+    pub fn to_flat(&self, ws: &WorldSettings) -> Vec<f64> {
+        let mut f = vec![
+            ws.gravity,
+            ws.erp,
+            ws.cfm,
+            ws.surface.mu,
+            ws.surface.soft_erp.unwrap_or(ws.erp),
+            ws.surface.soft_cfm.unwrap_or(ws.cfm),
+            ws.surface.max_contacts as f64,
+            self.bodies.len() as f64,
+        ];
+        for b in &self.bodies {
+            f.push(b.mass);
+            f.extend(b.inertia);
+            f.extend(b.pos);
+        }
+        f.push(self.geoms.len() as f64);
+        for g in &self.geoms {
+            match g {
+                GeomSpec::Plane { normal, d } => {
+                    f.push(0.0);
+                    f.extend(normal);
+                    f.push(*d);
+                }
+                GeomSpec::Box { body, lengths } => {
+                    f.push(1.0);
+                    f.push(*body as f64);
+                    f.extend(lengths);
+                }
+            }
+        }
+        f.push(self.joints.len() as f64);
+        for j in &self.joints {
+            match j {
+                JointSpec::Hinge {
+                    child,
+                    parent,
+                    anchor,
+                    axis,
+                    stops,
+                } => {
+                    f.extend([0.0, *child as f64, *parent as f64]);
+                    f.extend(anchor);
+                    f.extend(axis);
+                    f.extend(stops);
+                }
+                JointSpec::Universal {
+                    child,
+                    parent,
+                    anchor,
+                    axis1,
+                    axis2,
+                    stops1,
+                    stops2,
+                } => {
+                    f.extend([1.0, *child as f64, *parent as f64]);
+                    f.extend(anchor);
+                    f.extend(axis1);
+                    f.extend(axis2);
+                    f.extend(stops1);
+                    f.extend(stops2);
+                }
+            }
+        }
+        f
+    }
 }
 
 impl ModelConfig {
@@ -424,8 +505,12 @@ impl Robot {
                     axis,
                     stops,
                 } => {
-                    let h =
-                        world.create_hinge(bodies[*child], Some(bodies[*parent]), *anchor, *axis)?;
+                    let h = world.create_hinge(
+                        bodies[*child],
+                        Some(bodies[*parent]),
+                        *anchor,
+                        *axis,
+                    )?;
                     world.set_hinge_stops(h, stops[0], stops[1])?;
                     joints.push(JointRef::Hinge(h));
                 }
@@ -485,11 +570,11 @@ impl Robot {
     /// Add the ten DOF torques for the next step, joint by joint in
     /// [`ModelSpec::joints`] order (the C reference does the same).
     pub fn apply_torques(&mut self, t: &[f64; 10]) -> Result<(), OdeError> {
-        // Per joint, the DOFs of its axes.
-        let mut per_joint = [[0.0f64; 2]; 6];
-        for (k, &(j, ax)) in DOF_MAP.iter().enumerate() {
-            per_joint[j][ax] = t[k];
-        }
+        self.apply_joint_torques(&joint_torques(t))
+    }
+
+    /// Add per-joint torques (hinge: first entry; universal: axis 1, axis 2).
+    pub fn apply_joint_torques(&mut self, per_joint: &[[f64; 2]; 6]) -> Result<(), OdeError> {
         for (j, jr) in self.joints.iter().enumerate() {
             match *jr {
                 JointRef::Hinge(h) => self.world.add_hinge_torque(h, per_joint[j][0])?,

@@ -161,12 +161,10 @@ pub fn measure_free(
             lo = lo.min(y);
             hi = hi.max(y);
         }
-        if i >= settle {
-            if prev <= 0.0 && y > 0.0 {
-                // Linear interpolation of the crossing time.
-                let t = (i as f64 + prev / (prev - y)) * h;
-                crossings.push(t);
-            }
+        if i >= settle && prev <= 0.0 && y > 0.0 {
+            // Linear interpolation of the crossing time.
+            let t = (i as f64 + prev / (prev - y)) * h;
+            crossings.push(t);
         }
         prev = y;
     }
