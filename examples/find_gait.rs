@@ -54,7 +54,13 @@ fn main() -> anyhow::Result<()> {
     let evs = prob.evaluate_batch(&xs);
     let mut best = 0;
     let mut n28 = 0;
+    let mut tags = std::collections::BTreeMap::new();
+    let mut nonfinite = 0;
     for (i, e) in evs.iter().enumerate() {
+        *tags.entry(e.tag.clone().unwrap_or_default()).or_insert(0usize) += 1;
+        if !e.value.is_finite() {
+            nonfinite += 1;
+        }
         if e.tag.as_deref() == Some("eq28") {
             n28 += 1;
         }
@@ -65,8 +71,16 @@ fn main() -> anyhow::Result<()> {
     let mut bx = xs[best].clone();
     let mut bv = evs[best].value;
     let mut btag = evs[best].tag.clone();
+    eprintln!("random phase tags: {tags:?}, non-finite values: {nonfinite}");
     let start: String = arg(&args, "--start", "random".to_string());
-    if start == "stand" {
+    if start.ends_with(".toml") {
+        let file = nepso::cli::evaluate::read_params(std::path::Path::new(&start))?;
+        bx = nepso::cli::evaluate::to_vector(prob.space(), &file.named)?;
+        let e = prob.evaluate(&bx);
+        bv = e.value;
+        btag = e.tag;
+        eprintln!("start: {start} {bv} {btag:?}");
+    } else if start == "stand" {
         // A quiet standing vector (small amplitudes, no offsets, the middle
         // of the tau1 range): eq. 28 with fitness ~C_add, a foothold from
         // which the strategy climbs on eq. 28 instead of on falls.
@@ -106,6 +120,7 @@ fn main() -> anyhow::Result<()> {
             })
             .collect();
         let evs = prob.evaluate_batch(&cands);
+        let n28 = evs.iter().filter(|e| e.tag.as_deref() == Some("eq28")).count();
         let mut improved = false;
         for (c, e) in cands.iter().zip(&evs) {
             if e.value > bv {
