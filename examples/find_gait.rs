@@ -46,6 +46,7 @@ fn main() -> anyhow::Result<()> {
         prob.bounds().upper().to_vec(),
     );
     let dim = lo.len();
+    anyhow::ensure!(n_random >= 1, "--random must be >= 1");
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let t0 = std::time::Instant::now();
     let xs: Vec<Vec<f64>> = (0..n_random)
@@ -57,7 +58,9 @@ fn main() -> anyhow::Result<()> {
     let mut tags = std::collections::BTreeMap::new();
     let mut nonfinite = 0;
     for (i, e) in evs.iter().enumerate() {
-        *tags.entry(e.tag.clone().unwrap_or_default()).or_insert(0usize) += 1;
+        *tags
+            .entry(e.tag.clone().unwrap_or_default())
+            .or_insert(0usize) += 1;
         if !e.value.is_finite() {
             nonfinite += 1;
         }
@@ -120,7 +123,10 @@ fn main() -> anyhow::Result<()> {
             })
             .collect();
         let evs = prob.evaluate_batch(&cands);
-        let n28 = evs.iter().filter(|e| e.tag.as_deref() == Some("eq28")).count();
+        let n28 = evs
+            .iter()
+            .filter(|e| e.tag.as_deref() == Some("eq28"))
+            .count();
         let mut improved = false;
         for (c, e) in cands.iter().zip(&evs) {
             if e.value > bv {

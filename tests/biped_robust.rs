@@ -59,3 +59,30 @@ fn random_vectors_and_corners_paper_range() {
 fn random_vectors_and_corners_narrow_range() {
     check(Tau1Range::Narrow, 150, 40, 12);
 }
+
+#[test]
+fn isolated_evaluation_matches_in_process() {
+    // The default configuration forks a child per evaluation; the result
+    // must be the same bits as in-process.
+    let iso = BipedProblem::new(BipedConfig::default()).unwrap();
+    let inp = BipedProblem::new(BipedConfig {
+        isolate: false,
+        ..Default::default()
+    })
+    .unwrap();
+    let (lo, hi) = (iso.bounds().lower().to_vec(), iso.bounds().upper().to_vec());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let xs: Vec<Vec<f64>> = (0..12)
+        .map(|_| {
+            (0..lo.len())
+                .map(|i| rng.random_range(lo[i]..=hi[i]))
+                .collect()
+        })
+        .collect();
+    let a = iso.evaluate_batch(&xs);
+    let b = inp.evaluate_batch(&xs);
+    for (a, b) in a.iter().zip(&b) {
+        assert_eq!(a.value.to_bits(), b.value.to_bits(), "{a:?} vs {b:?}");
+        assert_eq!(a.tag, b.tag);
+    }
+}

@@ -19,6 +19,7 @@ pub use trajectory::Trajectory;
 
 use crate::cpg::ParamSpace;
 use crate::optim::{Bounds, Direction, Evaluation, Problem};
+use crate::sandbox::SandboxError;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -150,7 +151,13 @@ impl BipedProblem {
             Ok(o) => o,
             Err(e) => Outcome {
                 value: self.config.fitness.failure_fitness,
-                tag: "failed:crashed".into(),
+                tag: match e {
+                    SandboxError::Crashed(_) => "failed:crashed",
+                    SandboxError::Panicked(_) => "failed:panicked",
+                    SandboxError::Protocol(_) => "failed:protocol",
+                    SandboxError::Spawn(_) => "failed:spawn",
+                }
+                .into(),
                 measurements: None,
                 error: Some(e.to_string()),
             },
