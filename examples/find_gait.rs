@@ -142,7 +142,7 @@ fn main() -> anyhow::Result<()> {
             (sigma * 0.93f64).max(0.01)
         };
         eprintln!(
-            "gen {g}: best {bv} {btag:?} sigma {sigma:.4} {:?}",
+            "gen {g}: best {bv} {btag:?} sigma {sigma:.4}, {n28}/{lambda} candidates eq28, {:?}",
             t0.elapsed()
         );
     }
