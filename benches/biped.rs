@@ -6,7 +6,9 @@
 //! both recording every body's state after every step. Runs alternate
 //! (order flipped every repetition); medians are printed.
 //!
-//! Run: `cargo bench --bench biped` (`BIPED_BENCH_REPS`, default 7).
+//! Run: `cargo bench --bench biped` (`BIPED_BENCH_REPS`, default 7). The
+//! replays are `#[inline(never)]` so that `valgrind --tool=callgrind` can
+//! count their instructions separately (load-independent Rust/C).
 
 use nepso::biped::episode::{run_episode, run_episode_logged, world_settings};
 use nepso::biped::model::Robot;
@@ -46,6 +48,7 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+#[inline(never)]
 fn rust_replay(cfg: &BipedConfig, log: &[[[f64; 2]; 6]], out: &mut Vec<f64>) -> f64 {
     let spec = cfg.model.spec();
     let mut r = Robot::build(&spec, &world_settings(cfg)).expect("builds");
@@ -64,6 +67,7 @@ fn rust_replay(cfg: &BipedConfig, log: &[[[f64; 2]; 6]], out: &mut Vec<f64>) -> 
     out[1]
 }
 
+#[inline(never)]
 fn c_replay(
     cfg: &BipedConfig,
     flat: &[f64],
