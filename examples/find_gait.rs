@@ -35,10 +35,18 @@ fn main() -> anyhow::Result<()> {
         toml::from_str(&std::fs::read_to_string(&config_path)?)?
     };
     cfg.isolate = false;
-    cfg.tau1_range = if tau1 == "paper" { Tau1Range::Paper } else { Tau1Range::Narrow };
+    cfg.tau1_range = if tau1 == "paper" {
+        Tau1Range::Paper
+    } else {
+        Tau1Range::Narrow
+    };
     let prob = BipedProblem::new(cfg.clone())?;
-    let (lo, hi) = (prob.bounds().lower().to_vec(), prob.bounds().upper().to_vec());
+    let (lo, hi) = (
+        prob.bounds().lower().to_vec(),
+        prob.bounds().upper().to_vec(),
+    );
     let dim = lo.len();
+    anyhow::ensure!(n_random >= 1, "--random must be >= 1");
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let t0 = std::time::Instant::now();
     let xs: Vec<Vec<f64>> = (0..n_random)
@@ -47,7 +55,15 @@ fn main() -> anyhow::Result<()> {
     let evs = prob.evaluate_batch(&xs);
     let mut best = 0;
     let mut n28 = 0;
+    let mut tags = std::collections::BTreeMap::new();
+    let mut nonfinite = 0;
     for (i, e) in evs.iter().enumerate() {
+        *tags
+            .entry(e.tag.clone().unwrap_or_default())
+            .or_insert(0usize) += 1;
+        if !e.value.is_finite() {
+            nonfinite += 1;
+        }
         if e.tag.as_deref() == Some("eq28") {
             n28 += 1;
         }
@@ -58,8 +74,16 @@ fn main() -> anyhow::Result<()> {
     let mut bx = xs[best].clone();
     let mut bv = evs[best].value;
     let mut btag = evs[best].tag.clone();
+    eprintln!("random phase tags: {tags:?}, non-finite values: {nonfinite}");
     let start: String = arg(&args, "--start", "random".to_string());
-    if start == "stand" {
+    if start.ends_with(".toml") {
+        let file = nepso::cli::evaluate::read_params(std::path::Path::new(&start))?;
+        bx = nepso::cli::evaluate::to_vector(prob.space(), &file.named)?;
+        let e = prob.evaluate(&bx);
+        bv = e.value;
+        btag = e.tag;
+        eprintln!("start: {start} {bv} {btag:?}");
+    } else if start == "stand" {
         // A quiet standing vector (small amplitudes, no offsets, the middle
         // of the tau1 range): eq. 28 with fitness ~C_add, a foothold from
         // which the strategy climbs on eq. 28 instead of on falls.
@@ -99,6 +123,10 @@ fn main() -> anyhow::Result<()> {
             })
             .collect();
         let evs = prob.evaluate_batch(&cands);
+        let n28 = evs
+            .iter()
+            .filter(|e| e.tag.as_deref() == Some("eq28"))
+            .count();
         let mut improved = false;
         for (c, e) in cands.iter().zip(&evs) {
             if e.value > bv {
@@ -108,14 +136,27 @@ fn main() -> anyhow::Result<()> {
                 improved = true;
             }
         }
-        sigma = if improved { (sigma * 1.3f64).min(0.3) } else { (sigma * 0.93f64).max(0.01) };
-        eprintln!("gen {g}: best {bv} {btag:?} sigma {sigma:.4} {:?}", t0.elapsed());
+        sigma = if improved {
+            (sigma * 1.3f64).min(0.3)
+        } else {
+            (sigma * 0.93f64).max(0.01)
+        };
+        eprintln!(
+            "gen {g}: best {bv} {btag:?} sigma {sigma:.4}, {n28}/{lambda} candidates eq28, {:?}",
+            t0.elapsed()
+        );
     }
     let names = prob.parameter_names();
     let mut f = std::fs::File::create(&out)?;
     writeln!(f, "# Found by examples/find_gait.rs --random {n_random} --gens {gens} --lambda {lambda} --seed {seed} --tau1 {tau1}")?;
     writeln!(f, "# fitness {bv} ({})", btag.unwrap_or_default())?;
-    writeln!(f, "[biped]\n{}", toml::to_string(&cfg)?.trim_end().replace("\n[", "\n[biped."))?;
+    writeln!(
+        f,
+        "[biped]\n{}",
+        toml::to_string(&cfg)?
+            .trim_end()
+            .replace("\n[", "\n[biped.")
+    )?;
     writeln!(f, "\n[params]")?;
     for (n, v) in names.iter().zip(&bx) {
         writeln!(f, "{n} = {v:?}")?;
