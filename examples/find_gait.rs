@@ -35,9 +35,16 @@ fn main() -> anyhow::Result<()> {
         toml::from_str(&std::fs::read_to_string(&config_path)?)?
     };
     cfg.isolate = false;
-    cfg.tau1_range = if tau1 == "paper" { Tau1Range::Paper } else { Tau1Range::Narrow };
+    cfg.tau1_range = if tau1 == "paper" {
+        Tau1Range::Paper
+    } else {
+        Tau1Range::Narrow
+    };
     let prob = BipedProblem::new(cfg.clone())?;
-    let (lo, hi) = (prob.bounds().lower().to_vec(), prob.bounds().upper().to_vec());
+    let (lo, hi) = (
+        prob.bounds().lower().to_vec(),
+        prob.bounds().upper().to_vec(),
+    );
     let dim = lo.len();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let t0 = std::time::Instant::now();
@@ -108,14 +115,27 @@ fn main() -> anyhow::Result<()> {
                 improved = true;
             }
         }
-        sigma = if improved { (sigma * 1.2f64).min(0.3) } else { (sigma * 0.85f64).max(0.005) };
-        eprintln!("gen {g}: best {bv} {btag:?} sigma {sigma:.4} {:?}", t0.elapsed());
+        sigma = if improved {
+            (sigma * 1.2f64).min(0.3)
+        } else {
+            (sigma * 0.85f64).max(0.005)
+        };
+        eprintln!(
+            "gen {g}: best {bv} {btag:?} sigma {sigma:.4} {:?}",
+            t0.elapsed()
+        );
     }
     let names = prob.parameter_names();
     let mut f = std::fs::File::create(&out)?;
     writeln!(f, "# Found by examples/find_gait.rs --random {n_random} --gens {gens} --lambda {lambda} --seed {seed} --tau1 {tau1}")?;
     writeln!(f, "# fitness {bv} ({})", btag.unwrap_or_default())?;
-    writeln!(f, "[biped]\n{}", toml::to_string(&cfg)?.trim_end().replace("\n[", "\n[biped."))?;
+    writeln!(
+        f,
+        "[biped]\n{}",
+        toml::to_string(&cfg)?
+            .trim_end()
+            .replace("\n[", "\n[biped.")
+    )?;
     writeln!(f, "\n[params]")?;
     for (n, v) in names.iter().zip(&bx) {
         writeln!(f, "{n} = {v:?}")?;

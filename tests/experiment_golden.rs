@@ -72,7 +72,10 @@ fn small_scenario_matches_the_golden_files() {
 
 #[test]
 fn small_cpg_search_matches_the_golden_files() {
-    check("biped-small", &["curves.csv", "summary.csv", "best-params.csv"]);
+    check(
+        "biped-small",
+        &["curves.csv", "summary.csv", "best-params.csv"],
+    );
 }
 
 #[test]

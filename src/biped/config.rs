@@ -165,7 +165,10 @@ impl BipedConfig {
             }
         }
         if s.dt > 0.01 {
-            return Err(("sim.dt".into(), format!("{} s is too coarse (<= 0.01)", s.dt)));
+            return Err((
+                "sim.dt".into(),
+                format!("{} s is too coarse (<= 0.01)", s.dt),
+            ));
         }
         if s.stepper == Stepper::Quick && !(1..=8).contains(&s.quick_iterations) {
             return Err((

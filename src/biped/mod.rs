@@ -166,7 +166,12 @@ impl BipedProblem {
         let f = std::fs::File::create(dir.join(format!("{stem}-trajectory.csv")))?;
         traj.write_csv(std::io::BufWriter::new(f), 10)?;
         let title = format!("{stem}: {} fitness {:.3}", o.tag, o.value);
-        render::render_gait(&traj, &self.config.model, &dir.join(format!("{stem}-gait")), &title)?;
+        render::render_gait(
+            &traj,
+            &self.config.model,
+            &dir.join(format!("{stem}-gait")),
+            &title,
+        )?;
         Ok(())
     }
 }

@@ -424,8 +424,12 @@ impl Robot {
                     axis,
                     stops,
                 } => {
-                    let h =
-                        world.create_hinge(bodies[*child], Some(bodies[*parent]), *anchor, *axis)?;
+                    let h = world.create_hinge(
+                        bodies[*child],
+                        Some(bodies[*parent]),
+                        *anchor,
+                        *axis,
+                    )?;
                     world.set_hinge_stops(h, stops[0], stops[1])?;
                     joints.push(JointRef::Hinge(h));
                 }

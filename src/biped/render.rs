@@ -138,7 +138,10 @@ where
                 if f[1] <= on_ground && r.time - last[leg] >= 0.1 {
                     last[leg] = r.time;
                     ch.draw_series(std::iter::once(Rectangle::new(
-                        [(f[0] - half_len, f[2] - half_w), (f[0] + half_len, f[2] + half_w)],
+                        [
+                            (f[0] - half_len, f[2] - half_w),
+                            (f[0] + half_len, f[2] + half_w),
+                        ],
                         col.mix(0.35).stroke_width(1),
                     )))
                     .map_err(|e| anyhow::anyhow!("{e:?}"))?;

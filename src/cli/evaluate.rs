@@ -63,8 +63,12 @@ pub fn parse_config(text: &str) -> anyhow::Result<BipedConfig> {
 
 /// A parameter file: the vector in [`ParamSpace`] order and the biped
 /// configuration it carries (if any).
-pub fn read_params(path: &Path, space_for: impl Fn(&BipedConfig) -> ParamSpace) -> anyhow::Result<(Vec<(String, f64)>, Option<BipedConfig>)> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+pub fn read_params(
+    path: &Path,
+    space_for: impl Fn(&BipedConfig) -> ParamSpace,
+) -> anyhow::Result<(Vec<(String, f64)>, Option<BipedConfig>)> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let _ = &space_for;
     let is_csv = path.extension().and_then(|e| e.to_str()) == Some("csv");
     if is_csv {
@@ -80,22 +84,41 @@ pub fn read_params(path: &Path, space_for: impl Fn(&BipedConfig) -> ParamSpace) 
                 if r[0].eq_ignore_ascii_case("name") {
                     continue;
                 }
-                out.push((r[0].to_string(), r[1].parse::<f64>().with_context(|| format!("value of `{}`", &r[0]))?));
+                out.push((
+                    r[0].to_string(),
+                    r[1].parse::<f64>()
+                        .with_context(|| format!("value of `{}`", &r[0]))?,
+                ));
             }
         } else {
-            anyhow::ensure!(recs.len() >= 2, "a CSV needs a header row of names and a row of values");
+            anyhow::ensure!(
+                recs.len() >= 2,
+                "a CSV needs a header row of names and a row of values"
+            );
             for (n, v) in recs[0].iter().zip(recs[1].iter()) {
-                out.push((n.to_string(), v.parse::<f64>().with_context(|| format!("value of `{n}`"))?));
+                out.push((
+                    n.to_string(),
+                    v.parse::<f64>()
+                        .with_context(|| format!("value of `{n}`"))?,
+                ));
             }
         }
         return Ok((out, None));
     }
-    let v: toml::Table = toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+    let v: toml::Table =
+        toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
     for k in v.keys() {
-        anyhow::ensure!(k == "params" || k == "biped", "unknown top-level key `{k}` (expected `params` and optionally `biped`)");
+        anyhow::ensure!(
+            k == "params" || k == "biped",
+            "unknown top-level key `{k}` (expected `params` and optionally `biped`)"
+        );
     }
     let cfg = match v.get("biped") {
-        Some(b) => Some(b.clone().try_into::<BipedConfig>().context("the [biped] table")?),
+        Some(b) => Some(
+            b.clone()
+                .try_into::<BipedConfig>()
+                .context("the [biped] table")?,
+        ),
         None => None,
     };
     let params = v
@@ -118,9 +141,12 @@ pub fn read_params(path: &Path, space_for: impl Fn(&BipedConfig) -> ParamSpace) 
 pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<Vec<f64>> {
     let mut x = vec![f64::NAN; space.specs().len()];
     for (n, v) in named {
-        let i = space
-            .index(n)
-            .with_context(|| format!("unknown parameter `{n}` (known: {})", space.names().join(", ")))?;
+        let i = space.index(n).with_context(|| {
+            format!(
+                "unknown parameter `{n}` (known: {})",
+                space.names().join(", ")
+            )
+        })?;
         anyhow::ensure!(x[i].is_nan(), "parameter `{n}` given twice");
         x[i] = *v;
     }
@@ -134,7 +160,9 @@ pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<
 pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     let (named, file_cfg) = read_params(&args.params, |c| ParamSpace::new(c.tau1_range))?;
     let cfg = match &args.config {
-        Some(p) => parse_config(&std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?)?,
+        Some(p) => parse_config(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )?,
         None => file_cfg.unwrap_or_default(),
     };
     let problem = BipedProblem::new(cfg)?;
@@ -174,7 +202,10 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.picture {
         let title = format!(
             "{}: {} fitness {:.3}",
-            args.params.file_name().and_then(|s| s.to_str()).unwrap_or("gait"),
+            args.params
+                .file_name()
+                .and_then(|s| s.to_str())
+                .unwrap_or("gait"),
             o.tag,
             o.value
         );

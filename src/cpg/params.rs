@@ -122,7 +122,13 @@ impl ParamSpace {
             },
         ];
         let c_upper = [0.3 * PI, 1.5 * PI, 0.5 * PI, 0.3 * PI, 1.5 * PI];
-        let offset_range = [(0.0, 0.0), (-PI / 2.0, PI / 2.0), (-PI / 2.0, 0.0), (0.0, 0.0), (-PI / 2.0, PI / 2.0)];
+        let offset_range = [
+            (0.0, 0.0),
+            (-PI / 2.0, PI / 2.0),
+            (-PI / 2.0, 0.0),
+            (0.0, 0.0),
+            (-PI / 2.0, PI / 2.0),
+        ];
         let names: [[&str; 4]; 5] = [
             ["hip_c", "hip_left", "hip_right", ""],
             ["hip2_c", "hip2_left", "hip2_right", "hip2_offset"],
@@ -158,7 +164,13 @@ impl ParamSpace {
                 });
             }
         }
-        for name in ["gamma_hip", "gamma_hip2", "gamma_knee", "gamma_ankle1", "gamma_ankle2"] {
+        for name in [
+            "gamma_hip",
+            "gamma_hip2",
+            "gamma_knee",
+            "gamma_ankle1",
+            "gamma_ankle2",
+        ] {
             s.push(ParamSpec {
                 name,
                 lower: 0.0,

@@ -110,8 +110,7 @@ pub fn write_all(
             best_params_csv(&b.parameter_names(), &best).as_bytes(),
         )?;
         let gaits = dir.join("gaits");
-        std::fs::create_dir_all(&gaits)
-            .with_context(|| format!("creating {}", gaits.display()))?;
+        std::fs::create_dir_all(&gaits).with_context(|| format!("creating {}", gaits.display()))?;
         for rec in best.iter().flatten() {
             if let Some(bs) = &rec.best {
                 b.write_gait(&bs.position, &gaits, &slug(&rec.method))
