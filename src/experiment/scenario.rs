@@ -429,14 +429,14 @@ fn locate(text: &str, table: &str, key: &str) -> Option<usize> {
 mod tests {
     use super::*;
 
-    const TEXT: &str = "[experiment]\nname = \"x\"\nseed = 1\nruns = 2\n\n[problem]\nkind = \"function\"\nfunction = \"sphere\"\ndimension = 3\n\n[[methods]]\nname = \"a\"\ngenerations = 5\n\n[[methods]]\nname = \"b\"\ngenerations = 5\n";
+    const TEXT: &str = "[experiment]\nname = \"x\"\nseed = 1\nruns = 2\n\n[problem]\nkind = \"function\"\nfunction = \"sphere\"\ndimension = 3\n\n[[methods]]\nname = \"a\"\nalgorithm = \"random\"\nswarm = 4\ngenerations = 5\n\n[[methods]]\nname = \"b\"\nalgorithm = \"random\"\nswarm = 4\ngenerations = 5\n";
 
     #[test]
     fn key_paths_name_array_elements() {
         let off = TEXT.rfind("generations").unwrap();
         assert_eq!(
             key_path_at(TEXT, off),
-            ("methods[1].generations".into(), 17)
+            ("methods[1].generations".into(), 21)
         );
         let off = TEXT.find("seed").unwrap();
         assert_eq!(key_path_at(TEXT, off), ("experiment.seed".into(), 3));
