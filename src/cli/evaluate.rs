@@ -61,15 +61,19 @@ pub fn parse_config(text: &str) -> anyhow::Result<BipedConfig> {
     Ok(toml::Value::Table(t).try_into()?)
 }
 
-/// A parameter file: the vector in [`ParamSpace`] order and the biped
-/// configuration it carries (if any).
-pub fn read_params(
-    path: &Path,
-    space_for: impl Fn(&BipedConfig) -> ParamSpace,
-) -> anyhow::Result<(Vec<(String, f64)>, Option<BipedConfig>)> {
+/// A parameter file's content.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamFile {
+    /// The named values, in file order.
+    pub named: Vec<(String, f64)>,
+    /// The `[biped]` table, if the file has one.
+    pub config: Option<BipedConfig>,
+}
+
+/// Read a parameter file (TOML `[params]` + optional `[biped]`, or CSV).
+pub fn read_params(path: &Path) -> anyhow::Result<ParamFile> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let _ = &space_for;
     let is_csv = path.extension().and_then(|e| e.to_str()) == Some("csv");
     if is_csv {
         let mut rd = csv::ReaderBuilder::new()
@@ -103,7 +107,10 @@ pub fn read_params(
                 ));
             }
         }
-        return Ok((out, None));
+        return Ok(ParamFile {
+            named: out,
+            config: None,
+        });
     }
     let v: toml::Table =
         toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
@@ -133,7 +140,10 @@ pub fn read_params(
             .with_context(|| format!("parameter `{k}` is not a number"))?;
         out.push((k.clone(), x));
     }
-    Ok((out, cfg))
+    Ok(ParamFile {
+        named: out,
+        config: cfg,
+    })
 }
 
 /// Order named values as the space wants them; every name must be known
@@ -158,7 +168,10 @@ pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<
 
 /// Run `nepso evaluate`.
 pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
-    let (named, file_cfg) = read_params(&args.params, |c| ParamSpace::new(c.tau1_range))?;
+    let ParamFile {
+        named,
+        config: file_cfg,
+    } = read_params(&args.params)?;
     let cfg = match &args.config {
         Some(p) => parse_config(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
