@@ -59,6 +59,7 @@ fn measure(text: &str, threads: usize) -> (f64, usize, String) {
         quiet: true,
         timing: false,
         generation_delay: None,
+        checkpoint_interval: Default::default(),
     };
     let t0 = Instant::now();
     experiment::run(&exp, &opts).unwrap();

@@ -2,9 +2,11 @@
 
 use super::inspect::toml_files;
 use super::run::default_out;
+use super::run::parse_secs;
 use crate::experiment::{self, outputs, Experiment, LoadedScenario, RunOptions, RunOutcome};
 use anyhow::Result;
 use std::path::PathBuf;
+use std::time::Duration;
 
 /// Arguments of `nepso reproduce`.
 #[derive(Debug, Clone, clap::Args)]
@@ -25,6 +27,11 @@ pub struct ReproduceArgs {
     /// No progress display.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Checkpoint a job at most every SECS seconds instead of after every
+    /// generation (fewer fsyncs for cheap test functions; a kill then redoes
+    /// at most SECS of work, with the same results).
+    #[arg(long, value_name = "SECS", default_value_t = 0.0, value_parser = parse_secs)]
+    pub checkpoint_secs: f64,
     /// Leave `mean_time_us` empty.
     #[arg(long)]
     pub no_timing: bool,
@@ -58,6 +65,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
             quiet: args.quiet,
             timing: !args.no_timing,
             generation_delay: None,
+            checkpoint_interval: Duration::from_secs_f64(args.checkpoint_secs),
         };
         eprintln!("== {} -> {}", file.display(), opts.out.display());
         match experiment::run(exp, &opts)? {

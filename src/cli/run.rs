@@ -37,6 +37,11 @@ pub struct RunArgs {
     /// No progress display (it is also off when stderr is not a terminal).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Checkpoint a job at most every SECS seconds instead of after every
+    /// generation (fewer fsyncs for cheap test functions; a kill then redoes
+    /// at most SECS of work, with the same results).
+    #[arg(long, value_name = "SECS", default_value_t = 0.0, value_parser = parse_secs)]
+    pub checkpoint_secs: f64,
     /// Leave `mean_time_us` empty (the only wall-clock, non-reproducible
     /// number), so that summary.csv is byte-stable.
     #[arg(long)]
@@ -66,6 +71,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         quiet: args.quiet,
         timing: !args.no_timing,
         generation_delay: args.generation_delay_ms.map(Duration::from_millis),
+        checkpoint_interval: Duration::from_secs_f64(args.checkpoint_secs),
     };
     let outcome = experiment::run(&exp, &opts)?;
     report(&exp, &opts, &args.scenario, outcome)
@@ -81,9 +87,9 @@ pub fn report(
     let out = opts.out.display();
     match outcome {
         RunOutcome::Complete(summary) => {
-            if !opts.quiet {
-                print!("{}", outputs::format_table(&summary));
-            }
+            // The table goes to stdout even with --quiet (which silences
+            // the progress display only).
+            print!("{}", outputs::format_table(&summary));
             eprintln!("wrote {out}/ (curves.csv, summary.csv, convergence.svg/.png)");
             Ok(())
         }
@@ -104,5 +110,13 @@ pub fn report(
                 scenario.display()
             )
         }
+    }
+}
+
+/// Parse a non-negative, finite number of seconds.
+pub fn parse_secs(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("`{s}`: expected a number of seconds >= 0")),
     }
 }

@@ -57,6 +57,10 @@ pub struct RunOptions {
     /// Report `mean_time_us` (false: leave it empty; see the scenario's
     /// `timing`, which must also be true).
     pub timing: bool,
+    /// Minimum time between two checkpoints of a job (zero: after every
+    /// generation). A resume from an older checkpoint recomputes the lost
+    /// generations exactly, so this trades only redone work for less I/O.
+    pub checkpoint_interval: Duration,
     /// Sleep this long after every generation (a test hook: makes a tiny
     /// search slow enough to be killed mid-way).
     pub generation_delay: Option<Duration>,
@@ -213,6 +217,7 @@ fn run_job(
         }
     };
     let worst = problem.direction().worst();
+    let mut last_save = Instant::now();
     while !solver.is_done(&ck.state) {
         if stop_requested() {
             return Ok(());
@@ -245,7 +250,10 @@ fn run_job(
         if solver.is_done(&ck.state) {
             break;
         }
-        store::save(&ckpt_path, &ck)?;
+        if last_save.elapsed() >= opts.checkpoint_interval {
+            store::save(&ckpt_path, &ck)?;
+            last_save = Instant::now();
+        }
         if let Some(d) = opts.generation_delay {
             std::thread::sleep(d);
         }
