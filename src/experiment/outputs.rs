@@ -101,8 +101,14 @@ pub fn write_all(
         Direction::Minimize => "mean best fitness (lower is better)",
         Direction::Maximize => "mean best fitness (higher is better)",
     };
-    crate::plot::convergence(&dir.join("convergence"), &title, y_label, &series)
-        .context("drawing the convergence figure")?;
+    crate::plot::convergence(
+        &dir.join("convergence"),
+        &title,
+        y_label,
+        &series,
+        direction == Direction::Maximize,
+    )
+    .context("drawing the convergence figure")?;
     if let Some(b) = biped {
         let best = best_per_method(exp, records, direction);
         store::write_atomic(

@@ -29,19 +29,26 @@ pub fn wants_log(series: &[Series]) -> bool {
     lo.is_finite() && hi / lo > 100.0
 }
 
-/// Write `<stem>.svg` and `<stem>.png`.
-pub fn convergence(stem: &Path, title: &str, y_label: &str, series: &[Series]) -> Result<()> {
+/// Write `<stem>.svg` and `<stem>.png`. `rising` (maximisation) puts the
+/// legend at the bottom right, away from the curves.
+pub fn convergence(
+    stem: &Path,
+    title: &str,
+    y_label: &str,
+    series: &[Series],
+    rising: bool,
+) -> Result<()> {
     let svg = stem.with_extension("svg");
     let png = stem.with_extension("png");
     {
         let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
-        draw(&root, title, y_label, series)?;
+        draw(&root, title, y_label, series, rising)?;
         root.present()
             .map_err(|e| anyhow!("{}: {e}", svg.display()))?;
     }
     {
         let root = BitMapBackend::new(&png, SIZE).into_drawing_area();
-        draw(&root, title, y_label, series)?;
+        draw(&root, title, y_label, series, rising)?;
         root.present()
             .map_err(|e| anyhow!("{}: {e}", png.display()))?;
     }
@@ -70,6 +77,7 @@ fn draw<DB: DrawingBackend>(
     title: &str,
     y_label: &str,
     series: &[Series],
+    rising: bool,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -101,6 +109,7 @@ where
             chart
                 .configure_mesh()
                 .x_desc("generation")
+                .x_label_formatter(&|x| format!("{x:.0}"))
                 .y_desc(y_label)
                 .draw()
                 .map_err(err)?;
@@ -123,7 +132,11 @@ where
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
+                .position(if rising {
+                    SeriesLabelPosition::LowerRight
+                } else {
+                    SeriesLabelPosition::UpperRight
+                })
                 .draw()
                 .map_err(err)?;
         }};
@@ -178,7 +191,7 @@ mod tests {
             ("A".to_string(), vec![(1.0, 10.0), (2.0, 1.0), (3.0, 0.001)]),
             ("B".to_string(), vec![(1.0, 5.0), (2.0, 4.0), (3.0, 3.0)]),
         ];
-        convergence(&dir.path().join("c"), "t", "y", &series).unwrap();
+        convergence(&dir.path().join("c"), "t", "y", &series, false).unwrap();
         let svg = std::fs::read_to_string(dir.path().join("c.svg")).unwrap();
         assert!(
             svg.contains("<svg") && svg.contains("\nA\n</text>"),
