@@ -261,6 +261,16 @@ fn malformed_scenarios_name_the_file_and_the_field() {
         format!("{x}\n[paper.values]\nNEPS = {{ value = 1.0 }}\n")
     });
     assert!(e.contains("paper.values.NEPS"), "{e}");
+    // An out-of-range biped value, caught by the biped's own validation.
+    let biped = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/biped-small.toml");
+    let text = std::fs::read_to_string(biped).unwrap();
+    let e = check_error(t, |_| text.replace("t_pre = 1.0", "t_pre = -1.0"));
+    assert!(e.contains("biped.sim.t_pre") && e.contains(":19"), "{e}");
+    let e = check_error(t, |_| text.replace("t_pre = 1.0", "t_pre = 1.0\ntpre = 2"));
+    assert!(
+        e.contains("biped.sim.tpre") && e.contains("unknown field"),
+        "{e}"
+    );
     // The real scenarios all pass.
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     let mut files: Vec<String> = Vec::new();
@@ -298,4 +308,69 @@ fn a_changed_scenario_is_not_resumed() {
     // Without --resume an existing folder is refused too.
     let o = nepso(&["run", s(&small()), "--out", s(&out), "--quiet"]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+}
+
+#[test]
+fn ctrl_c_stops_cleanly_and_says_how_to_resume() {
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&whole),
+        "--quiet",
+        "--no-timing",
+    ]);
+    let out = tmp.path().join("o");
+    let child = Command::new(env!("CARGO_BIN_EXE_nepso"))
+        .args([
+            "run",
+            s(&small()),
+            "--out",
+            s(&out),
+            "--threads",
+            "1",
+            "--quiet",
+            "--no-timing",
+            "--generation-delay-ms",
+            "15",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    // Mid-way through the third job.
+    let mid = || count(&out.join("runs")) >= 2 && count(&out.join("checkpoints")) >= 1;
+    while !mid() && start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    // SAFETY: sending a signal to our own child process, whose pid is valid
+    // until we wait for it.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "an interrupted run exits non-zero");
+    assert!(
+        err.contains("interrupted") && err.contains("--resume"),
+        "{err}"
+    );
+    let done = count(&out.join("runs"));
+    assert!((2..9).contains(&done), "{done} jobs finished");
+    assert_eq!(
+        count(&out.join("checkpoints")),
+        1,
+        "the running job is checkpointed"
+    );
+    ok(&[
+        "run",
+        s(&small()),
+        "--out",
+        s(&out),
+        "--quiet",
+        "--no-timing",
+        "--resume",
+    ]);
+    assert_eq!(outputs(&out), outputs(&whole));
 }

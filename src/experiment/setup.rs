@@ -2,7 +2,7 @@
 //! solver per method.
 
 use super::scenario::{LoadedScenario, ProblemKind, Scenario, ScenarioError};
-use crate::biped::BipedProblem;
+use crate::biped::{BipedError, BipedProblem};
 use crate::optim::{build_solver, Problem, Solver};
 
 /// The problem of a scenario.
@@ -28,6 +28,20 @@ impl ProblemInstance {
             ProblemInstance::Biped(p) => Some(p),
             ProblemInstance::Function(_) => None,
         }
+    }
+}
+
+/// Point a biped configuration error at its key (`sim.t_pre` is `t_pre` in
+/// `[biped.sim]`).
+fn biped_error(loaded: &LoadedScenario, e: BipedError) -> ScenarioError {
+    #[allow(unreachable_patterns)] // future variants carry no field
+    match e {
+        BipedError::Config { field, message } => {
+            let path = format!("biped.{field}");
+            let (table, key) = path.rsplit_once('.').unwrap_or(("biped", field.as_str()));
+            loaded.error(table, key, message)
+        }
+        other => loaded.error("biped", "", other.to_string()),
     }
 }
 
@@ -57,8 +71,7 @@ impl Experiment {
             }
             ProblemKind::Biped => {
                 let config = s.biped.clone().unwrap_or_default();
-                let p = BipedProblem::new(config)
-                    .map_err(|e| loaded.error("biped", "", e.to_string()))?;
+                let p = BipedProblem::new(config).map_err(|e| biped_error(&loaded, e))?;
                 ProblemInstance::Biped(Box::new(p))
             }
         };
