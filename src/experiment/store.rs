@@ -145,14 +145,25 @@ impl OutDir {
         write_atomic(&self.hash_path(), format!("{hash}\n").as_bytes())
     }
 
-    /// Delete runs, checkpoints and the stored scenario (`--force`).
+    /// Delete runs, checkpoints, the stored scenario and the outputs
+    /// (`--force`), so no file of the old run survives to mislead.
     pub fn wipe(&self) -> Result<()> {
-        for dir in [self.runs(), self.checkpoints()] {
+        for dir in [self.runs(), self.checkpoints(), self.root.join("gaits")] {
             if dir.exists() {
                 fs::remove_dir_all(&dir).with_context(|| format!("removing {}", dir.display()))?;
             }
         }
-        for f in [self.hash_path(), self.scenario_path()] {
+        let outputs = [
+            "curves.csv",
+            "summary.csv",
+            "best-params.csv",
+            "convergence.svg",
+            "convergence.png",
+        ];
+        let files = [self.hash_path(), self.scenario_path()]
+            .into_iter()
+            .chain(outputs.iter().map(|f| self.root.join(f)));
+        for f in files {
             if f.exists() {
                 fs::remove_file(&f).with_context(|| format!("removing {}", f.display()))?;
             }
