@@ -4,7 +4,8 @@
 //! an [`Update`] (see `rules.rs`) and its two attractors.
 
 use super::config::{
-    BoundHandling, EBest, InitialVelocity, SwarmOptions, Topology, VelocityClamp, WhenFull,
+    BoundHandling, EBest, InitialVelocity, NepsoRule, SwarmOptions, Topology, VelocityClamp,
+    WhenFull,
 };
 use super::nepso::{KernelBuffers, Repository};
 use super::problem::{Bounds, Direction, Evaluation};
@@ -90,6 +91,7 @@ pub struct SwarmState {
     /// Personal best positions.
     pub pbest: Vec<f64>,
     /// Personal best values ([`Direction::worst`] until evaluated).
+    #[serde(with = "super::float_serde::vec")]
     pub pbest_value: Vec<f64>,
     /// Index of the particle whose pbest is the global best.
     pub gbest: usize,
@@ -171,16 +173,19 @@ pub fn handle_bound<D: Draws>(
         *v = 0.0;
         return;
     }
-    if *x >= lo && *x <= hi {
-        return;
-    }
     match mode {
+        // Branch-free: whether a particle hits the wall is data-dependent
+        // and would be mispredicted.
         BoundHandling::Clip => *x = x.clamp(lo, hi),
         BoundHandling::ClipZeroVelocity => {
+            let outside = *x < lo || *x > hi;
             *x = x.clamp(lo, hi);
-            *v = 0.0;
+            *v = if outside { 0.0 } else { *v };
         }
         BoundHandling::Reflect => {
+            if *x >= lo && *x <= hi {
+                return;
+            }
             if !x.is_finite() {
                 *x = x.clamp(lo, hi);
                 *v = -*v;
@@ -196,7 +201,11 @@ pub fn handle_bound<D: Draws>(
             *x = (lo + y * w).clamp(lo, hi);
             *v = -*v;
         }
-        BoundHandling::Random => *x = lo + rng.uniform01() * (hi - lo),
+        BoundHandling::Random => {
+            if *x < lo || *x > hi {
+                *x = lo + rng.uniform01() * (hi - lo);
+            }
+        }
     }
 }
 
@@ -328,6 +337,9 @@ impl SwarmSolver {
             Rule::Nepso { .. } => Update::gaussian(o.random_draw),
         };
 
+        // Eq. (18) as printed, or eq. (17) with the e_best term added.
+        let eq18 = nepso_k.is_some() && o.nepso_rule == NepsoRule::Eq18;
+        let plus_ebest = nepso_k.is_some() && o.nepso_rule == NepsoRule::Eq17PlusEbest;
         let mut ebest_valid = false;
         for i in 0..s.n {
             // e_best: once per swarm (at particle 0) or for every particle.
@@ -363,7 +375,8 @@ impl SwarmSolver {
                     (i, false, l)
                 }
                 Rule::Variant2 { .. } | Rule::Variant3 => (i, false, g),
-                Rule::Nepso { .. } if nepso_k.is_some() && ebest_valid => (g, true, 0),
+                Rule::Nepso { .. } if eq18 && ebest_valid => (g, true, 0),
+                // eq. (17) (repository empty, switched, or eq17_plus_ebest).
                 Rule::Nepso { .. } => (i, false, g),
             };
             scratch.social.clear();
@@ -381,6 +394,14 @@ impl SwarmSolver {
                 &scratch.social,
                 rng,
             );
+            if plus_ebest && ebest_valid {
+                update.add_term(
+                    &mut s.velocities[x..rest],
+                    &s.positions[x..rest],
+                    &scratch.ebest,
+                    rng,
+                );
+            }
             for d in 0..dim {
                 let w = s.upper[d] - s.lower[d];
                 let v = &mut s.velocities[x + d];
