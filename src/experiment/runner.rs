@@ -139,10 +139,19 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
         .num_threads(opts.threads.unwrap_or(0))
         .build()
         .context("building the thread pool")?;
+    let failed = AtomicBool::new(false);
     let results: Vec<Result<()>> = pool.install(|| {
         pending
             .par_iter()
-            .map(|j| run_job(exp, &out, *j, opts, &progress))
+            .map(|j| {
+                let r = run_job(exp, &out, *j, opts, &progress, &failed);
+                if r.is_err() {
+                    // Stop the other jobs at their next generation: the
+                    // error is reported now, not after hours.
+                    failed.store(true, Ordering::SeqCst);
+                }
+                r
+            })
             .collect()
     });
     progress.finish();
@@ -177,8 +186,10 @@ fn run_job(
     job: Job,
     opts: &RunOptions,
     progress: &Progress,
+    failed: &AtomicBool,
 ) -> Result<()> {
-    if stop_requested() {
+    let stop = || stop_requested() || failed.load(Ordering::SeqCst);
+    if stop() {
         return Ok(());
     }
     let method = &exp.scenario().methods[job.method];
@@ -219,7 +230,7 @@ fn run_job(
     let worst = problem.direction().worst();
     let mut last_save = Instant::now();
     while !solver.is_done(&ck.state) {
-        if stop_requested() {
+        if stop() {
             return Ok(());
         }
         let t0 = Instant::now();
