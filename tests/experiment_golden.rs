@@ -38,6 +38,7 @@ fn run(scenario: &str, out: &Path, threads: usize) {
         quiet: true,
         timing: true, // the scenario's `timing = false` must win
         generation_delay: None,
+        checkpoint_interval: Default::default(),
     };
     let outcome = experiment::run(&exp, &opts).unwrap();
     assert!(matches!(outcome, RunOutcome::Complete(_)), "{outcome:?}");
@@ -72,7 +73,10 @@ fn small_scenario_matches_the_golden_files() {
 
 #[test]
 fn small_cpg_search_matches_the_golden_files() {
-    check("biped-small", &["curves.csv", "summary.csv", "best-params.csv"]);
+    check(
+        "biped-small",
+        &["curves.csv", "summary.csv", "best-params.csv"],
+    );
 }
 
 #[test]

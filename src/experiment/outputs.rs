@@ -101,8 +101,14 @@ pub fn write_all(
         Direction::Minimize => "mean best fitness (lower is better)",
         Direction::Maximize => "mean best fitness (higher is better)",
     };
-    crate::plot::convergence(&dir.join("convergence"), &title, y_label, &series)
-        .context("drawing the convergence figure")?;
+    crate::plot::convergence(
+        &dir.join("convergence"),
+        &title,
+        y_label,
+        &series,
+        direction == Direction::Maximize,
+    )
+    .context("drawing the convergence figure")?;
     if let Some(b) = biped {
         let best = best_per_method(exp, records, direction);
         store::write_atomic(
@@ -110,8 +116,7 @@ pub fn write_all(
             best_params_csv(&b.parameter_names(), &best).as_bytes(),
         )?;
         let gaits = dir.join("gaits");
-        std::fs::create_dir_all(&gaits)
-            .with_context(|| format!("creating {}", gaits.display()))?;
+        std::fs::create_dir_all(&gaits).with_context(|| format!("creating {}", gaits.display()))?;
         for rec in best.iter().flatten() {
             if let Some(bs) = &rec.best {
                 b.write_gait(&bs.position, &gaits, &slug(&rec.method))

@@ -57,6 +57,10 @@ pub struct RunOptions {
     /// Report `mean_time_us` (false: leave it empty; see the scenario's
     /// `timing`, which must also be true).
     pub timing: bool,
+    /// Minimum time between two checkpoints of a job (zero: after every
+    /// generation). A resume from an older checkpoint recomputes the lost
+    /// generations exactly, so this trades only redone work for less I/O.
+    pub checkpoint_interval: Duration,
     /// Sleep this long after every generation (a test hook: makes a tiny
     /// search slow enough to be killed mid-way).
     pub generation_delay: Option<Duration>,
@@ -135,10 +139,19 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
         .num_threads(opts.threads.unwrap_or(0))
         .build()
         .context("building the thread pool")?;
+    let failed = AtomicBool::new(false);
     let results: Vec<Result<()>> = pool.install(|| {
         pending
             .par_iter()
-            .map(|j| run_job(exp, &out, *j, opts, &progress))
+            .map(|j| {
+                let r = run_job(exp, &out, *j, opts, &progress, &failed);
+                if r.is_err() {
+                    // Stop the other jobs at their next generation: the
+                    // error is reported now, not after hours.
+                    failed.store(true, Ordering::SeqCst);
+                }
+                r
+            })
             .collect()
     });
     progress.finish();
@@ -173,8 +186,10 @@ fn run_job(
     job: Job,
     opts: &RunOptions,
     progress: &Progress,
+    failed: &AtomicBool,
 ) -> Result<()> {
-    if stop_requested() {
+    let stop = || stop_requested() || failed.load(Ordering::SeqCst);
+    if stop() {
         return Ok(());
     }
     let method = &exp.scenario().methods[job.method];
@@ -213,8 +228,9 @@ fn run_job(
         }
     };
     let worst = problem.direction().worst();
+    let mut last_save = Instant::now();
     while !solver.is_done(&ck.state) {
-        if stop_requested() {
+        if stop() {
             return Ok(());
         }
         let t0 = Instant::now();
@@ -245,7 +261,10 @@ fn run_job(
         if solver.is_done(&ck.state) {
             break;
         }
-        store::save(&ckpt_path, &ck)?;
+        if last_save.elapsed() >= opts.checkpoint_interval {
+            store::save(&ckpt_path, &ck)?;
+            last_save = Instant::now();
+        }
         if let Some(d) = opts.generation_delay {
             std::thread::sleep(d);
         }
