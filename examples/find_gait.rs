@@ -148,7 +148,12 @@ fn main() -> anyhow::Result<()> {
     }
     let names = prob.parameter_names();
     let mut f = std::fs::File::create(&out)?;
-    writeln!(f, "# Found by examples/find_gait.rs --random {n_random} --gens {gens} --lambda {lambda} --seed {seed} --tau1 {tau1}")?;
+    let cmd: Vec<String> = std::env::args().skip(1).collect();
+    writeln!(
+        f,
+        "# Found by: cargo run --release --example find_gait -- {}",
+        cmd.join(" ")
+    )?;
     writeln!(f, "# fitness {bv} ({})", btag.unwrap_or_default())?;
     writeln!(
         f,
