@@ -36,6 +36,7 @@ enum Command {
 }
 
 fn main() {
+    nepso::sandbox::restore_default_sigpipe();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => cli::run::run(a),

@@ -148,3 +148,17 @@ pub(crate) fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
         "a panic with a non-string payload".to_string()
     }
 }
+
+/// Give SIGPIPE its default action (end the process quietly), as command-line
+/// tools expect: Rust ignores SIGPIPE, so `nepso check ... | head` would
+/// otherwise panic with "failed printing to stdout: Broken pipe". Call it
+/// once at the start of `main`. The sandbox only reads from its pipes in the
+/// parent, and a child that writes to a closed pipe is already an error
+/// result, so this does not change how evaluations fail.
+pub fn restore_default_sigpipe() {
+    // SAFETY: `signal` with SIG_DFL installs no handler code; it only resets
+    // the disposition of SIGPIPE for this process, before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
