@@ -1,0 +1,193 @@
+//! Reading one results folder: `summary.csv` and `scenario.toml`.
+
+use anyhow::{anyhow, bail, Context, Result};
+use std::path::{Path, PathBuf};
+
+/// One row of `summary.csv` (the columns `nepso run` writes; `paper_value`
+/// and `paper_time_us` are optional columns, empty cells are `None`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MethodRow {
+    /// The method's label, as in the scenario's `[[methods]]`.
+    pub method: String,
+    /// Number of runs summarised.
+    pub runs: usize,
+    /// Mean of the runs' final best fitness.
+    pub mean_best: f64,
+    /// Sample standard deviation (empty for one run).
+    pub std_best: Option<f64>,
+    /// Median of the final best fitness.
+    pub median_best: f64,
+    /// Smallest final best fitness.
+    pub min_best: f64,
+    /// Largest final best fitness.
+    pub max_best: f64,
+    /// Mean wall-clock time per run, µs (empty with `--no-timing`).
+    pub mean_time_us: Option<f64>,
+    /// The paper's value for this method, if the scenario has one.
+    pub paper_value: Option<f64>,
+    /// The paper's time per run, µs.
+    pub paper_time_us: Option<f64>,
+}
+
+impl MethodRow {
+    /// Context rows (CMA-ES, random search) are labelled "(not in paper)"
+    /// by the scenarios; they are shown but not ranked with the paper's five.
+    pub fn is_context(&self) -> bool {
+        self.method.contains("not in paper")
+    }
+}
+
+/// What a results folder holds, as the report needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FolderResult {
+    /// The folder as given on the command line.
+    pub dir: PathBuf,
+    /// `experiment.name` of its scenario (the folder name if absent).
+    pub name: String,
+    /// `experiment.description`, if any.
+    pub description: Option<String>,
+    /// `problem.function` (e.g. `sphere`), if a test function.
+    pub function: Option<String>,
+    /// `problem.dimension`.
+    pub dimension: Option<usize>,
+    /// The `[interpretation]` fields the scenario sets, `key = value` in
+    /// key order (empty: the documented defaults).
+    pub interpretation: Vec<(String, String)>,
+    /// Overrides of `[[methods]]` parameters that differ between folders
+    /// are not parsed; the rows are the methods in `summary.csv` order.
+    pub rows: Vec<MethodRow>,
+}
+
+fn cell(rec: &csv::StringRecord, idx: Option<usize>) -> Option<&str> {
+    idx.and_then(|i| rec.get(i))
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+}
+
+fn num(file: &Path, line: usize, col: &str, s: Option<&str>) -> Result<Option<f64>> {
+    match s {
+        None => Ok(None),
+        Some(t) => t.parse::<f64>().map(Some).map_err(|_| {
+            anyhow!(
+                "{}: line {line}: column {col}: not a number: {t:?}",
+                file.display()
+            )
+        }),
+    }
+}
+
+/// Parse the text of a `summary.csv` (`file` only names it in errors).
+pub fn parse_summary(file: &Path, text: &str) -> Result<Vec<MethodRow>> {
+    let mut rd = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let headers = rd
+        .headers()
+        .with_context(|| format!("{}: reading the header", file.display()))?
+        .clone();
+    let col = |name: &str| headers.iter().position(|h| h.trim() == name);
+    let required = [
+        "method",
+        "runs",
+        "mean_best",
+        "median_best",
+        "min_best",
+        "max_best",
+    ];
+    for r in required {
+        if col(r).is_none() {
+            bail!(
+                "{}: missing column {r:?} (header: {:?})",
+                file.display(),
+                headers
+            );
+        }
+    }
+    let mut rows = Vec::new();
+    for (i, rec) in rd.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.with_context(|| format!("{}: line {line}", file.display()))?;
+        let need = |name: &str| -> Result<f64> {
+            num(file, line, name, cell(&rec, col(name)))?
+                .ok_or_else(|| anyhow!("{}: line {line}: column {name} is empty", file.display()))
+        };
+        let opt = |name: &str| num(file, line, name, cell(&rec, col(name)));
+        let method = cell(&rec, col("method"))
+            .ok_or_else(|| anyhow!("{}: line {line}: empty method", file.display()))?
+            .to_string();
+        let runs = cell(&rec, col("runs"))
+            .and_then(|s| s.parse::<usize>().ok())
+            .ok_or_else(|| anyhow!("{}: line {line}: runs is not a count", file.display()))?;
+        rows.push(MethodRow {
+            method,
+            runs,
+            mean_best: need("mean_best")?,
+            std_best: opt("std_best")?,
+            median_best: need("median_best")?,
+            min_best: need("min_best")?,
+            max_best: need("max_best")?,
+            mean_time_us: opt("mean_time_us")?,
+            paper_value: opt("paper_value")?,
+            paper_time_us: opt("paper_time_us")?,
+        });
+    }
+    if rows.is_empty() {
+        bail!("{}: no method rows", file.display());
+    }
+    Ok(rows)
+}
+
+fn render_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Read `dir/summary.csv` and (if present) `dir/scenario.toml`.
+pub fn load_folder(dir: &Path) -> Result<FolderResult> {
+    let summary = dir.join("summary.csv");
+    let text = std::fs::read_to_string(&summary)
+        .with_context(|| format!("reading {}", summary.display()))?;
+    let rows = parse_summary(&summary, &text)?;
+    let mut out = FolderResult {
+        dir: dir.to_path_buf(),
+        name: dir
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| dir.display().to_string()),
+        description: None,
+        function: None,
+        dimension: None,
+        interpretation: Vec::new(),
+        rows,
+    };
+    let scen = dir.join("scenario.toml");
+    if scen.is_file() {
+        let text = std::fs::read_to_string(&scen)
+            .with_context(|| format!("reading {}", scen.display()))?;
+        // Generic parse: the report needs four fields and must not break
+        // when the scenario format grows.
+        let v: toml::Table = text
+            .parse()
+            .with_context(|| format!("{}: not valid TOML", scen.display()))?;
+        let get = |t: &str, k: &str| v.get(t).and_then(|t| t.get(k)).cloned();
+        if let Some(toml::Value::String(n)) = get("experiment", "name") {
+            out.name = n;
+        }
+        if let Some(toml::Value::String(d)) = get("experiment", "description") {
+            out.description = Some(d);
+        }
+        if let Some(toml::Value::String(f)) = get("problem", "function") {
+            out.function = Some(f);
+        }
+        if let Some(toml::Value::Integer(d)) = get("problem", "dimension") {
+            out.dimension = usize::try_from(d).ok();
+        }
+        if let Some(toml::Value::Table(t)) = v.get("interpretation") {
+            out.interpretation = t
+                .iter()
+                .map(|(k, v)| (k.clone(), render_value(v)))
+                .collect();
+        }
+    }
+    Ok(out)
+}
