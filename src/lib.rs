@@ -33,5 +33,6 @@ pub mod functions;
 pub mod ode;
 pub mod optim;
 pub mod plot;
+pub mod report;
 pub mod sandbox;
 pub mod seed;

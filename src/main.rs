@@ -33,6 +33,8 @@ enum Command {
     Evaluate(cli::evaluate::EvaluateArgs),
     /// Draw a trajectory written by `nepso evaluate`.
     Render(cli::evaluate::RenderArgs),
+    /// Markdown tables (ranks, flags, cross-table) from results folders.
+    Report(nepso::report::cli::ReportArgs),
 }
 
 fn main() {
@@ -45,6 +47,7 @@ fn main() {
         Command::Check(a) => cli::inspect::check(a),
         Command::Evaluate(a) => cli::evaluate::evaluate(a),
         Command::Render(a) => cli::evaluate::render(a),
+        Command::Report(a) => nepso::report::cli::report(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
