@@ -55,7 +55,12 @@ fn tiny_summary_gives_ranks_flags_and_cross_table() {
     // Variant 3 and NEPSO tie for first; canonical is third; CMA-ES unranked.
     assert!(md.contains("| 3 | Canonical PSO | 3 | 2.500 | 0.5000 | 2.500 | 2.000 | 3.000 | 100.0 | 23.71 | 5599 | no |"), "{md}");
     assert!(md.contains("| 1 | PSO Variant 3 | 3 | 1.000e-9 | – | 1.000e-9 | 0 | 3.000e-9 | 210.0 | – | – | yes |"), "{md}");
-    assert!(md.contains("| 1 | NEPSO | 3 | 1.000e-9 | 2.000e-9 | 0 | 0 | 3.000e-9 | – | 0.1551 | 19860 | yes |"), "{md}");
+    assert!(
+        md.contains(
+            "| 1 | NEPSO | 3 | 1.000e-9 | 2.000e-9 | 0 | 0 | 3.000e-9 | – | 0.1551 | 19860 | yes |"
+        ),
+        "{md}"
+    );
     assert!(md.contains("| ctx | CMA-ES (not in paper) |"), "{md}");
     assert!(
         md.contains(
