@@ -44,6 +44,10 @@ VARIANTS = {
     "initial-velocity-uniform": ("uniform initial velocities", ['initial_velocity = "uniform"']),
     "when-full-switch-eq17": ("NEPSO switches to eq. 17 once the repository is full", ['when_full = "switch_eq17"']),
     "nepso-rule-eq17-plus-ebest": ("NEPSO rule = eq. 17 plus an e_best term", ['nepso_rule = "eq17_plus_ebest"']),
+    # Combinations of the options that moved NEPSO most in the single-option runs.
+    "when-full-switch-eq17-clamp-none": ("NEPSO switches to eq. 17 when full, no velocity clamp", ['when_full = "switch_eq17"', 'velocity_clamp = "none"']),
+    "when-full-switch-eq17-sampling-entries-bw-scott": ("switch to eq. 17 when full, entries sampling, Scott's rule", ['when_full = "switch_eq17"', 'sampling = "entries"', 'bandwidth = "scott"']),
+    "when-full-switch-eq17-clamp-none-sampling-entries-bw-scott": ("switch to eq. 17 when full, no clamp, entries sampling, Scott's rule", ['when_full = "switch_eq17"', 'velocity_clamp = "none"', 'sampling = "entries"', 'bandwidth = "scott"']),
 }
 
 # Griewank constant: the standard 1/4000 on the paper's box.
@@ -51,6 +55,8 @@ GRIEWANK_EXTRA = {
     "griewank4000": ("standard Griewank 1/4000 on the paper's box [-400, 400]", []),
     "griewank4000-sampling-entries-bw-scott": ("standard Griewank 1/4000, entries sampling, Scott's rule", ['sampling = "entries"', 'bandwidth = "scott"']),
     "griewank4000-clamp-none": ("standard Griewank 1/4000, no velocity clamp", ['velocity_clamp = "none"']),
+    "griewank4000-when-full-switch-eq17": ("standard Griewank 1/4000, NEPSO switches to eq. 17 when full", ['when_full = "switch_eq17"']),
+    "griewank4000-when-full-switch-eq17-clamp-none": ("standard Griewank 1/4000, switch to eq. 17 when full, no clamp", ['when_full = "switch_eq17"', 'velocity_clamp = "none"']),
 }
 
 
