@@ -40,4 +40,6 @@ for fun in rosenbrock sphere griewank griewank4000 rastrigin; do
 done
 dirs+=(results/study/griewank4000)
 "$nepso" report "${dirs[@]}" --out results/study/report.md
-echo "wrote results/study/report.md"
+# Tables 6-9 alone (the default interpretation beside the paper).
+"$nepso" report "${dirs[@]:0:4}" --out results/study/tables.md
+echo "wrote results/study/report.md, results/study/tables.md"
