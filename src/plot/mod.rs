@@ -110,6 +110,7 @@ where
                 .configure_mesh()
                 .x_desc("generation")
                 .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_label_formatter(&|y| tick_label(*y))
                 .y_desc(y_label)
                 .draw()
                 .map_err(err)?;
@@ -163,9 +164,46 @@ where
     Ok(())
 }
 
+/// A short tick label: at most 4 significant digits, trailing zeros dropped,
+/// scientific notation outside [1e-3, 1e4). Log axes put ticks at values such
+/// as 9.999999999999e-5, which `{}` would print in full.
+fn tick_label(y: f64) -> String {
+    fn trim(s: &str) -> &str {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            s
+        }
+    }
+    if y == 0.0 || !y.is_finite() {
+        return format!("{y}");
+    }
+    let a = y.abs();
+    if (1e-3..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        trim(&format!("{y:.decimals$}")).to_string()
+    } else {
+        let s = format!("{y:.3e}");
+        let (mantissa, exponent) = s.split_once('e').expect("{:e} has an exponent");
+        format!("{}e{exponent}", trim(mantissa))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(9.999999999999e-5), "1e-4");
+        assert_eq!(tick_label(1e-12), "1e-12");
+        assert_eq!(tick_label(0.25), "0.25");
+        assert_eq!(tick_label(12.0), "12");
+        assert_eq!(tick_label(1234.5678), "1235");
+        assert_eq!(tick_label(-2.5), "-2.5");
+        assert_eq!(tick_label(150000.0), "1.5e5");
+        assert_eq!(tick_label(0.0), "0");
+    }
 
     #[test]
     fn log_only_for_positive_wide_ranges() {
