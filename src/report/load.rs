@@ -50,6 +50,9 @@ pub struct FolderResult {
     pub function: Option<String>,
     /// `problem.dimension`.
     pub dimension: Option<usize>,
+    /// Larger is better (the biped's fitness, `problem.kind = "biped"`);
+    /// the test functions are minimised.
+    pub maximise: bool,
     /// The `[interpretation]` fields the scenario sets, `key = value` in
     /// key order (empty: the documented defaults).
     pub interpretation: Vec<(String, String)>,
@@ -157,6 +160,7 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
         description: None,
         function: None,
         dimension: None,
+        maximise: false,
         interpretation: Vec::new(),
         rows,
     };
@@ -178,6 +182,9 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
         }
         if let Some(toml::Value::String(f)) = get("problem", "function") {
             out.function = Some(f);
+        }
+        if let Some(toml::Value::String(k)) = get("problem", "kind") {
+            out.maximise = k == "biped";
         }
         if let Some(toml::Value::Integer(d)) = get("problem", "dimension") {
             out.dimension = usize::try_from(d).ok();

@@ -2,7 +2,7 @@
 //! cross-table per test function (rows = folders, i.e. interpretations).
 
 use super::format::{competition_ranks, opt4, sig4};
-use super::load::{FolderResult, MethodRow};
+use super::load::FolderResult;
 use std::fmt::Write as _;
 
 /// What the report treats specially.
@@ -27,10 +27,13 @@ impl Default for ReportOptions {
     }
 }
 
-/// Ranks by mean best among the paper's methods (context rows: `None`).
-fn paper_ranks(rows: &[MethodRow]) -> Vec<Option<usize>> {
+/// Ranks by mean best among the paper's methods (context rows: `None`);
+/// rank 1 is the smallest mean, or the largest for a maximised problem.
+fn paper_ranks(f: &FolderResult) -> Vec<Option<usize>> {
+    let rows = &f.rows;
     let idx: Vec<usize> = (0..rows.len()).filter(|&i| !rows[i].is_context()).collect();
-    let vals: Vec<f64> = idx.iter().map(|&i| rows[i].mean_best).collect();
+    let sign = if f.maximise { -1.0 } else { 1.0 };
+    let vals: Vec<f64> = idx.iter().map(|&i| sign * rows[i].mean_best).collect();
     let ranks = competition_ranks(&vals);
     let mut out = vec![None; rows.len()];
     for (k, &i) in idx.iter().enumerate() {
@@ -66,7 +69,7 @@ fn solved_applies(f: &FolderResult, o: &ReportOptions) -> bool {
 }
 
 fn focus_rank(f: &FolderResult, o: &ReportOptions) -> Option<(usize, usize)> {
-    let ranks = paper_ranks(&f.rows);
+    let ranks = paper_ranks(f);
     let n = f.rows.iter().filter(|r| !r.is_context()).count();
     f.rows
         .iter()
@@ -114,7 +117,7 @@ fn folder_section(out: &mut String, f: &FolderResult, o: &ReportOptions) {
         rule.push_str("---|");
     }
     let _ = writeln!(out, "{head}\n{rule}");
-    let ranks = paper_ranks(&f.rows);
+    let ranks = paper_ranks(f);
     for (r, rank) in f.rows.iter().zip(&ranks) {
         let rank = rank.map_or_else(|| "ctx".to_string(), |k| k.to_string());
         let _ = write!(
@@ -221,7 +224,7 @@ fn cross_table(out: &mut String, group: &[&FolderResult], o: &ReportOptions) {
         out.push('\n');
     }
     for f in group {
-        let ranks = paper_ranks(&f.rows);
+        let ranks = paper_ranks(f);
         let _ = write!(out, "| {} | {} |", f.name, interp_text(f));
         for m in &methods {
             let cell = match f.rows.iter().position(|r| &r.method == m) {
