@@ -195,6 +195,12 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
                 .map(|(k, v)| (k.clone(), render_value(v)))
                 .collect();
         }
+        // The biped's search-box reading is an interpretation too: show it,
+        // so a tau1-range variant is not labelled "defaults".
+        if let Some(r) = get("biped", "tau1_range") {
+            out.interpretation
+                .push(("biped.tau1_range".to_string(), render_value(&r)));
+        }
     }
     Ok(out)
 }
