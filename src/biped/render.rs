@@ -66,6 +66,13 @@ where
     let pad = 0.08;
     xmin -= pad;
     xmax += pad;
+    // The top view spans at least +-0.25 m and grows with the lateral drift,
+    // so a gait that veers off is drawn, not clipped at the frame.
+    let zmax = rows
+        .iter()
+        .flat_map(|r| [r.torso[2], r.left_foot[2], r.right_foot[2]])
+        .filter(|z| z.is_finite())
+        .fold(0.25f64, |m, z| m.max(z.abs() + pad));
     let t_end = rows.last().map(|r| r.time).unwrap_or(0.0);
     let lc = RGBColor(200, 30, 30);
     let rc = RGBColor(30, 60, 200);
@@ -119,7 +126,7 @@ where
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(50)
-            .build_cartesian_2d(xmin..xmax, -0.25..0.25)
+            .build_cartesian_2d(xmin..xmax, -zmax..zmax)
             .map_err(|e| anyhow::anyhow!("{e:?}"))?;
         ch.configure_mesh()
             .x_desc("x (m)")
