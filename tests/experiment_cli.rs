@@ -1,7 +1,9 @@
-//! The `nepso` binary end to end on the small scenario of
-//! `tests/golden/small.toml`: SIGKILL at several points and resume gives the
-//! bytes of an uninterrupted run; two shards merged equal a whole run; bad
-//! scenarios are refused with the file and the field named.
+//! The `nepso` binary end to end on the small scenarios of
+//! `tests/golden/small.toml` (a test function) and
+//! `tests/golden/biped-small.toml` (a tiny CPG search, evaluated in forked
+//! sandbox children): SIGKILL at several points and resume gives the bytes of
+//! an uninterrupted run; two shards merged equal a whole run; bad scenarios
+//! are refused with the file and the field named.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -9,6 +11,10 @@ use std::time::{Duration, Instant};
 
 fn small() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/small.toml")
+}
+
+fn biped_small() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/biped-small.toml")
 }
 
 fn nepso(args: &[&str]) -> Output {
@@ -32,9 +38,11 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-fn outputs(dir: &Path) -> (String, String) {
+/// The CSVs a whole run writes (`best-params.csv` only for the biped).
+fn outputs(dir: &Path) -> (String, String, Option<String>) {
     let r = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
-    (r("curves.csv"), r("summary.csv"))
+    let best = std::fs::read_to_string(dir.join("best-params.csv")).ok();
+    (r("curves.csv"), r("summary.csv"), best)
 }
 
 fn count(dir: &Path) -> usize {
@@ -49,11 +57,16 @@ fn count(dir: &Path) -> usize {
 
 /// Start a slow run (a delay after every generation), wait until `ready`
 /// holds for the output folder (or the run ends), then SIGKILL it.
-fn run_and_kill(out: &Path, resume: bool, ready: impl Fn(&Path) -> bool) {
-    let scen = small();
+fn run_and_kill(
+    scen: &Path,
+    delay_ms: &str,
+    out: &Path,
+    resume: bool,
+    ready: impl Fn(&Path) -> bool,
+) {
     let mut args = vec![
         "run",
-        s(&scen),
+        s(scen),
         "--out",
         s(out),
         "--threads",
@@ -61,7 +74,7 @@ fn run_and_kill(out: &Path, resume: bool, ready: impl Fn(&Path) -> bool) {
         "--quiet",
         "--no-timing",
         "--generation-delay-ms",
-        "15",
+        delay_ms,
     ];
     if resume {
         args.push("--resume");
@@ -83,40 +96,39 @@ fn run_and_kill(out: &Path, resume: bool, ready: impl Fn(&Path) -> bool) {
     child.wait().unwrap();
 }
 
-#[test]
-fn killed_and_resumed_runs_equal_an_uninterrupted_one() {
+/// Kill a run of `scen` (which has `jobs` jobs; each generation slowed by
+/// `delay_ms` so that the kills land mid-run) at four points, resume it to
+/// the end, and compare its CSVs with an uninterrupted run's.
+fn kill_and_resume_matches_whole(scen: &Path, jobs: usize, delay_ms: &str) {
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
-    ok(&[
-        "run",
-        s(&small()),
-        "--out",
-        s(&whole),
-        "--quiet",
-        "--no-timing",
-    ]);
+    ok(&["run", s(scen), "--out", s(&whole), "--quiet", "--no-timing"]);
     let want = outputs(&whole);
 
     let cut = tmp.path().join("cut");
     let ckpts = cut.join("checkpoints");
     let runs = cut.join("runs");
     // 1. As soon as the first checkpoint exists (mid-way through job 1).
-    run_and_kill(&cut, false, |_| count(&ckpts) >= 1);
+    run_and_kill(scen, delay_ms, &cut, false, |_| count(&ckpts) >= 1);
     // (Under heavy load the kill may land a little later; only the final
     // comparison matters.)
-    assert!(count(&runs) < 9, "killed before the end");
+    assert!(count(&runs) < jobs, "killed before the end");
     // 2. Right after the first record appears (record vs checkpoint window).
-    run_and_kill(&cut, true, |_| count(&runs) >= 1);
+    run_and_kill(scen, delay_ms, &cut, true, |_| count(&runs) >= 1);
     // 3. A few jobs later, mid-job.
-    run_and_kill(&cut, true, |_| count(&runs) >= 4 && count(&ckpts) >= 1);
+    run_and_kill(scen, delay_ms, &cut, true, |_| {
+        count(&runs) >= jobs / 2 && count(&ckpts) >= 1
+    });
     // 4. After a fixed time, wherever it is.
     let t0 = Instant::now();
-    run_and_kill(&cut, true, |_| t0.elapsed() > Duration::from_millis(137));
-    assert!(count(&runs) < 9, "the run finished before the last kill");
+    run_and_kill(scen, delay_ms, &cut, true, |_| {
+        t0.elapsed() > Duration::from_millis(137)
+    });
+    assert!(count(&runs) < jobs, "the run finished before the last kill");
     assert!(!cut.join("curves.csv").exists());
     ok(&[
         "run",
-        s(&small()),
+        s(scen),
         "--out",
         s(&cut),
         "--quiet",
@@ -128,30 +140,28 @@ fn killed_and_resumed_runs_equal_an_uninterrupted_one() {
 }
 
 #[test]
-fn merged_shards_equal_a_whole_run() {
+fn killed_and_resumed_runs_equal_an_uninterrupted_one() {
+    kill_and_resume_matches_whole(&small(), 9, "15");
+}
+
+#[test]
+fn killed_and_resumed_cpg_search_equals_an_uninterrupted_one() {
+    // 4 jobs of 3 generations: 60 ms a generation keeps the last, timed
+    // kill (137 ms) before the end whatever the earlier kills left.
+    kill_and_resume_matches_whole(&biped_small(), 4, "60");
+}
+
+/// Two `--shard` slices and two `--runs` slices of `scen` (which has at
+/// least two runs) merged equal a whole run.
+fn merged_slices_match_whole(scen: &Path) {
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
-    ok(&[
-        "run",
-        s(&small()),
-        "--out",
-        s(&whole),
-        "--quiet",
-        "--no-timing",
-    ]);
+    ok(&["run", s(scen), "--out", s(&whole), "--quiet", "--no-timing"]);
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    ok(&["run", s(scen), "--out", s(&a), "--shard", "0/2", "--quiet"]);
     ok(&[
         "run",
-        s(&small()),
-        "--out",
-        s(&a),
-        "--shard",
-        "0/2",
-        "--quiet",
-    ]);
-    ok(&[
-        "run",
-        s(&small()),
+        s(scen),
         "--out",
         s(&b),
         "--shard",
@@ -173,27 +183,21 @@ fn merged_shards_equal_a_whole_run() {
     assert_eq!(outputs(&merged), outputs(&whole));
     // `--runs` slices too.
     let (c, d) = (tmp.path().join("c"), tmp.path().join("d"));
-    ok(&[
-        "run",
-        s(&small()),
-        "--out",
-        s(&c),
-        "--runs",
-        "0..1",
-        "--quiet",
-    ]);
-    ok(&[
-        "run",
-        s(&small()),
-        "--out",
-        s(&d),
-        "--runs",
-        "1..3",
-        "--quiet",
-    ]);
+    ok(&["run", s(scen), "--out", s(&c), "--runs", "0..1", "--quiet"]);
+    ok(&["run", s(scen), "--out", s(&d), "--runs", "1..99", "--quiet"]);
     let merged2 = tmp.path().join("merged2");
     ok(&["merge", s(&merged2), s(&c), s(&d), "--quiet"]);
     assert_eq!(outputs(&merged2), outputs(&whole));
+}
+
+#[test]
+fn merged_shards_equal_a_whole_run() {
+    merged_slices_match_whole(&small());
+}
+
+#[test]
+fn merged_cpg_search_slices_equal_a_whole_run() {
+    merged_slices_match_whole(&biped_small());
 }
 
 /// `nepso check` on a variant of the small scenario: the error text.
