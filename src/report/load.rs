@@ -3,31 +3,10 @@
 use anyhow::{anyhow, bail, Context, Result};
 use std::path::{Path, PathBuf};
 
-/// One row of `summary.csv` (the columns `nepso run` writes; `paper_value`
-/// and `paper_time_us` are optional columns, empty cells are `None`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct MethodRow {
-    /// The method's label, as in the scenario's `[[methods]]`.
-    pub method: String,
-    /// Number of runs summarised.
-    pub runs: usize,
-    /// Mean of the runs' final best fitness.
-    pub mean_best: f64,
-    /// Sample standard deviation (empty for one run).
-    pub std_best: Option<f64>,
-    /// Median of the final best fitness.
-    pub median_best: f64,
-    /// Smallest final best fitness.
-    pub min_best: f64,
-    /// Largest final best fitness.
-    pub max_best: f64,
-    /// Mean wall-clock time per run, µs (empty with `--no-timing`).
-    pub mean_time_us: Option<f64>,
-    /// The paper's value for this method, if the scenario has one.
-    pub paper_value: Option<f64>,
-    /// The paper's time per run, µs.
-    pub paper_time_us: Option<f64>,
-}
+/// One row of `summary.csv`: the very type the runner writes it from
+/// (`paper_value` and `paper_time_us` are optional columns; empty cells are
+/// `None`).
+pub type MethodRow = crate::experiment::SummaryRow;
 
 impl MethodRow {
     /// Context rows (CMA-ES, random search) are labelled "(not in paper)"
