@@ -65,15 +65,7 @@ fn main() {
         ..SwarmOptions::default()
     };
     let mut methods: Vec<(String, Box<dyn Solver>)> = Vec::new();
-    for alg in [
-        Algorithm::Canonical,
-        Algorithm::Variant1,
-        Algorithm::Variant2,
-        Algorithm::Variant3,
-        Algorithm::Nepso,
-        Algorithm::Cmaes,
-        Algorithm::Random,
-    ] {
+    for alg in Algorithm::ALL {
         let m = MethodConfig::table5(alg);
         methods.push((
             m.name.clone(),

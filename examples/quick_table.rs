@@ -16,15 +16,7 @@ fn main() -> anyhow::Result<()> {
     let toml_text: String = args.map(|a| format!("{a}\n")).collect();
     let options: SwarmOptions = toml::from_str(&toml_text)?;
     println!("runs = {runs}, options = {options:?}");
-    let algs = [
-        Algorithm::Canonical,
-        Algorithm::Variant1,
-        Algorithm::Variant2,
-        Algorithm::Variant3,
-        Algorithm::Nepso,
-        Algorithm::Cmaes,
-        Algorithm::Random,
-    ];
+    let algs = Algorithm::ALL;
     for func in ["rosenbrock-paper", "sphere", "griewank-paper", "rastrigin"] {
         let f = by_name(func, default_dim(func)?)?;
         println!("\n{func}");

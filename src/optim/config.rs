@@ -36,6 +36,17 @@ pub enum Algorithm {
 impl Algorithm {
     /// All names accepted in scenario files.
     pub const NAMES: &'static str = "canonical, variant1, variant2, variant3, nepso, cmaes, random";
+
+    /// Every algorithm, the paper's five first, then the two baselines.
+    pub const ALL: [Algorithm; 7] = [
+        Algorithm::Canonical,
+        Algorithm::Variant1,
+        Algorithm::Variant2,
+        Algorithm::Variant3,
+        Algorithm::Nepso,
+        Algorithm::Cmaes,
+        Algorithm::Random,
+    ];
 }
 
 /// One method of a scenario.
@@ -623,15 +634,7 @@ mod tests {
             build_solver(&m, &o).err().unwrap().field,
             "interpretation.bandwidth_h"
         );
-        for a in [
-            Algorithm::Canonical,
-            Algorithm::Variant1,
-            Algorithm::Variant2,
-            Algorithm::Variant3,
-            Algorithm::Nepso,
-            Algorithm::Cmaes,
-            Algorithm::Random,
-        ] {
+        for a in Algorithm::ALL {
             assert!(build_solver(&MethodConfig::table5(a), &SwarmOptions::default()).is_ok());
         }
     }
