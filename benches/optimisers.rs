@@ -7,7 +7,8 @@
 //! `cargo bench --bench optimisers [-- rounds batch]`
 
 use nepso::functions::by_name;
-use nepso::optim::config::{Algorithm, EBest};
+use nepso::optim::config::Algorithm;
+use nepso::optim::options::EBest;
 use nepso::optim::{build_solver, MethodConfig, Problem, Solver, SwarmOptions};
 use nepso::seed::run_rng;
 use std::hint::black_box;

@@ -1,6 +1,6 @@
 //! Probe (not a benchmark of record): time of the eq. (22) kernel alone.
-use nepso::optim::config::Bandwidth;
 use nepso::optim::nepso::{exp_nonpositive, Repository};
+use nepso::optim::options::Bandwidth;
 use rand::{Rng, SeedableRng};
 fn cpu() -> f64 {
     let mut ts = libc::timespec {

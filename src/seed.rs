@@ -47,6 +47,38 @@ pub fn run_rng(scenario_seed: u64, method: &str, run: u64) -> SearchRng {
     SearchRng::seed_from_u64(run_seed(scenario_seed, method, run))
 }
 
+/// The seed of the initial swarm of run `run` under paired seeding
+/// (`experiment.seeding = "paired"`): a function of the scenario seed, the
+/// run, the swarm size and the box only, so that every method with the same
+/// swarm size and box starts run `run` from the same swarm. The method's own
+/// stream ([`run_seed`]) drives everything after the initial swarm.
+///
+/// ```
+/// let (lo, hi) = (vec![-1.0; 3], vec![1.0; 3]);
+/// let a = nepso::seed::init_seed(42, 0, 30, &lo, &hi);
+/// assert_eq!(a, nepso::seed::init_seed(42, 0, 30, &lo, &hi));
+/// assert_ne!(a, nepso::seed::init_seed(42, 1, 30, &lo, &hi));
+/// assert_ne!(a, nepso::seed::init_seed(42, 0, 50, &lo, &hi));
+/// ```
+pub fn init_seed(scenario_seed: u64, run: u64, swarm: usize, lower: &[f64], upper: &[f64]) -> u64 {
+    let mut h = fnv1a("initial swarm") ^ (swarm as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    for v in lower.iter().chain(upper) {
+        h = splitmix64(h ^ v.to_bits());
+    }
+    splitmix64(splitmix64(scenario_seed ^ h).wrapping_add(run))
+}
+
+/// A generator seeded from [`init_seed`].
+pub fn init_rng(
+    scenario_seed: u64,
+    run: u64,
+    swarm: usize,
+    lower: &[f64],
+    upper: &[f64],
+) -> SearchRng {
+    SearchRng::seed_from_u64(init_seed(scenario_seed, run, swarm, lower, upper))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

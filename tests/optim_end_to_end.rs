@@ -2,7 +2,8 @@
 //! Sphere, determinism, budget accounting.
 
 use nepso::functions::by_name;
-use nepso::optim::config::{Algorithm, InitialSwarm};
+use nepso::optim::config::Algorithm;
+use nepso::optim::options::InitialSwarm;
 use nepso::optim::{build_solver, run_to_end, MethodConfig, SwarmOptions};
 use nepso::seed::run_rng;
 

@@ -2,8 +2,8 @@
 //! smoother of eq. (22) against a direct double loop and in its underflow
 //! case, the fast exponential, and e_best by direction (eq. 21).
 
-use nepso::optim::config::{Bandwidth, Sampling};
 use nepso::optim::nepso::{exp_nonpositive, KernelBuffers, Repository};
+use nepso::optim::options::{Bandwidth, Sampling};
 use nepso::optim::problem::{Bounds, Direction, Evaluation, Problem};
 use nepso::optim::rules::FixedDraws;
 use nepso::optim::{build_solver, run_to_end, Algorithm, InnerState, MethodConfig, SwarmOptions};

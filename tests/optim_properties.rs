@@ -1,7 +1,7 @@
 //! Properties: whatever the rule, parameters and bound handling, positions
 //! stay inside the box and nothing becomes NaN.
 
-use nepso::optim::config::{
+use nepso::optim::options::{
     BoundHandling, EBest, NepsoRule, Sampling, SwarmOptions, VelocityClamp,
 };
 use nepso::optim::problem::{Bounds, Direction};

@@ -1,7 +1,8 @@
 //! Each velocity rule, one step against a hand computation with a fixed
 //! random stream; the swarm core's local best, moves and bound handling.
 
-use nepso::optim::config::{Algorithm, BoundHandling, RandomDraw, SwarmOptions, VelocityClamp};
+use nepso::optim::config::Algorithm;
+use nepso::optim::options::{BoundHandling, RandomDraw, SwarmOptions, VelocityClamp};
 use nepso::optim::problem::{Bounds, Direction};
 use nepso::optim::rules::{FixedDraws, Update};
 use nepso::optim::swarm::{clamp_velocity, handle_bound, Rule, SwarmSolver};

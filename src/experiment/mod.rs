@@ -21,6 +21,7 @@ pub mod outputs;
 pub mod progress;
 pub mod runner;
 pub mod scenario;
+pub mod seeding;
 pub mod setup;
 pub mod store;
 
@@ -28,5 +29,5 @@ pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;
 pub use outputs::{Summary, SummaryRow};
 pub use runner::{install_interrupt_handler, run, stop_requested, RunOptions, RunOutcome};
-pub use scenario::{LoadedScenario, Scenario, ScenarioError};
+pub use scenario::{LoadedScenario, Scenario, ScenarioError, Seeding};
 pub use setup::{Experiment, ProblemInstance};

@@ -4,6 +4,7 @@
 use super::job::{Job, Selection};
 use super::outputs::{self, Summary};
 use super::progress::Progress;
+use super::seeding::start_job;
 use super::setup::Experiment;
 use super::store::{self, Checkpoint, CurveRow, OutDir, RunRecord};
 use anyhow::{bail, Context, Result};
@@ -212,9 +213,8 @@ fn run_job(
         }
         None => {
             let t0 = Instant::now();
-            let mut rng =
-                crate::seed::run_rng(exp.scenario().experiment.seed, &method.name, job.run as u64);
-            let state = solver.init(problem.bounds(), problem.direction(), &mut rng);
+            let e = &exp.scenario().experiment;
+            let (state, rng) = start_job(solver, problem, method, e.seeding, e.seed, job.run);
             Checkpoint {
                 scenario_hash: exp.hash.clone(),
                 method: method.name.clone(),
@@ -235,9 +235,14 @@ fn run_job(
         }
         let t0 = Instant::now();
         let before = ck.state.progress.evaluations;
-        let xs = solver.ask(&mut ck.state, &mut ck.rng);
-        let evals = problem.evaluate_batch(&xs);
-        solver.tell(&mut ck.state, evals, &mut ck.rng);
+        let generation = ck.state.progress.generation;
+        // One generation: one ask/tell (synchronous), or one per particle
+        // (`update = "asynchronous"`, whose asks return one position each).
+        while ck.state.progress.generation == generation {
+            let xs = solver.ask(&mut ck.state, &mut ck.rng);
+            let evals = problem.evaluate_batch(&xs);
+            solver.tell(&mut ck.state, evals, &mut ck.rng);
+        }
         ck.elapsed_us += t0.elapsed().as_micros() as u64;
         let p = &ck.state.progress;
         let (best, branch) = match &p.best {

@@ -58,6 +58,33 @@ pub struct ExperimentSection {
     /// Free text shown by `nepso scenarios`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
+    /// Where the initial swarms come from: `"independent"` (each method its
+    /// own stream; the default, which keeps every result written before this
+    /// field existed) or `"paired"` (run r of every method with the same
+    /// swarm size and box starts from the same swarm). Left out of the
+    /// content hash at its default, so older output folders stay valid.
+    #[serde(default, skip_serializing_if = "Seeding::is_independent")]
+    pub seeding: Seeding,
+}
+
+/// How the initial swarm of a run is seeded (`experiment.seeding`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Seeding {
+    /// Each method draws its initial swarm from its own stream
+    /// ([`crate::seed::run_rng`]).
+    #[default]
+    Independent,
+    /// The initial swarm of run r comes from [`crate::seed::init_rng`]
+    /// (scenario seed, run, swarm size, box): methods compared on run r
+    /// start identically, so their differences can be paired.
+    Paired,
+}
+
+impl Seeding {
+    fn is_independent(&self) -> bool {
+        *self == Seeding::Independent
+    }
 }
 
 fn default_true() -> bool {

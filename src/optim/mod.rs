@@ -7,7 +7,8 @@
 //! * [`rules`]: the velocity rules, eqs. (13), (15)–(18), as pure functions;
 //! * [`nepso`]: the experience repository, kernel smoother (22), e_best (19–21);
 //! * [`cmaes`], [`random_search`]: baselines NOT from the paper;
-//! * [`config`]: scenario-facing method parameters and interpretation options.
+//! * [`options`]: the interpretation options (`[interpretation]`), pure data;
+//! * [`config`]: scenario-facing method parameters, validation, [`build_solver`].
 //!
 //! Using it on your own problem:
 //!
@@ -35,12 +36,14 @@ pub mod cmaes;
 pub mod config;
 pub mod float_serde;
 pub mod nepso;
+pub mod options;
 pub mod problem;
 pub mod random_search;
 pub mod rules;
 pub mod solver;
 pub mod swarm;
 
-pub use config::{build_solver, Algorithm, ConfigError, MethodConfig, SwarmOptions};
+pub use config::{build_solver, Algorithm, ConfigError, MethodConfig};
+pub use options::SwarmOptions;
 pub use problem::{Bounds, BoundsError, Direction, Evaluation, Problem};
 pub use solver::{run_to_end, BestSoFar, InnerState, Progress, Solver, SolverState};

@@ -9,7 +9,7 @@
 //! rounded up to whole blocks of [`BLOCK`] zero-padded slots) so the inner
 //! distance loop runs over contiguous entries and vectorises.
 
-use super::config::{Bandwidth, Sampling};
+use super::options::{Bandwidth, Sampling};
 use super::problem::Direction;
 use super::rules::Draws;
 use serde::{Deserialize, Serialize};

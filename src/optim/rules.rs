@@ -15,7 +15,7 @@
 //! The random factors are drawn in a fixed order: per dimension `s1` then
 //! `s2` for each component; per particle `s1` then `s2` once.
 
-use super::config::RandomDraw;
+use super::options::RandomDraw;
 use crate::seed::SearchRng;
 use rand::Rng;
 use rand_distr::StandardNormal;

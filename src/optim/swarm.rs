@@ -3,11 +3,11 @@
 //! and bound handling. The five methods differ only in [`Rule`], which picks
 //! an [`Update`] (see `rules.rs`) and its two attractors.
 
-use super::config::{
-    BoundHandling, EBest, InitialVelocity, NepsoRule, SwarmOptions, Topology, VelocityClamp,
-    WhenFull,
-};
 use super::nepso::{KernelBuffers, Repository};
+use super::options::{
+    BoundHandling, EBest, InitialVelocity, NepsoRule, SwarmOptions, Topology, UpdateOrder,
+    VelocityClamp, WhenFull,
+};
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::{Draws, Update};
 use super::solver::{BestSoFar, InnerState, Progress, Solver, SolverState};
@@ -49,6 +49,26 @@ pub enum Rule {
         /// Repository size M.
         m: usize,
     },
+}
+
+/// The per-sweep choices of a synchronous step (not serialised: a
+/// synchronous step is one call).
+#[derive(Debug, Clone, Copy)]
+struct Plan {
+    /// NEPSO's K while eq. (18) is in force (kernel coefficients ready).
+    nepso_k: Option<usize>,
+    /// The rule's update.
+    update: Update,
+}
+
+/// The per-sweep choices of the asynchronous update, fixed at particle 0
+/// and serialised so that a checkpoint taken mid-sweep resumes exactly.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SweepPlan {
+    /// Whether NEPSO's eq. (18) (or eq17_plus_ebest) is in force.
+    pub eq18_active: bool,
+    /// The per-swarm e_best of this sweep (box coordinates), if one exists.
+    pub ebest: Option<Vec<f64>>,
 }
 
 /// Reusable buffers: not part of the search state (never serialised, always
@@ -103,6 +123,12 @@ pub struct SwarmState {
     pub switched: bool,
     /// NEPSO's experience repository.
     pub repository: Option<Repository>,
+    /// `update = "asynchronous"`: the next particle of the current sweep.
+    #[serde(default)]
+    pub cursor: usize,
+    /// `update = "asynchronous"`: the plan fixed at particle 0 of the sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepPlan>,
     /// Buffers.
     #[serde(skip)]
     pub scratch: Scratch,
@@ -300,22 +326,17 @@ impl SwarmSolver {
             pending: false,
             switched: false,
             repository,
+            cursor: 0,
+            sweep: None,
             scratch: Scratch::default(),
         }
     }
 
-    /// One application of the rule to every particle (velocity, clamp,
-    /// move, bounds). Pure in `(state, rng)`.
-    pub fn step<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
-        let dim = s.dim;
+    /// What one sweep over the swarm uses: NEPSO's choice between eq. (18)
+    /// and eq. (17) (and the kernel coefficients in `scratch`, when eq. (18)
+    /// is in force), and the update of the rule.
+    fn plan(&self, s: &mut SwarmState, scratch: &mut Scratch) -> Plan {
         let o = &self.options;
-        let mut scratch = std::mem::take(&mut s.scratch);
-        scratch.social.resize(dim, 0.0);
-        scratch.sample.resize(dim, 0.0);
-        scratch.ebest_norm.resize(dim, 0.0);
-        scratch.ebest.resize(dim, 0.0);
-
-        // NEPSO: which equation, and the kernel coefficients once per step.
         let mut nepso_k = None;
         if let (Rule::Nepso { k, .. }, Some(repo)) = (self.rule, &s.repository) {
             if repo.is_full() && o.when_full == WhenFull::SwitchEq17 {
@@ -327,117 +348,232 @@ impl SwarmSolver {
                 nepso_k = Some(k);
             }
         }
-        let update = match self.rule {
+        Plan {
+            nepso_k,
+            update: self.update(nepso_k.is_some()),
+        }
+    }
+
+    /// The update of the rule (`eq18`: NEPSO's eq. (18) is in force).
+    fn update(&self, eq18: bool) -> Update {
+        let o = &self.options;
+        match self.rule {
             Rule::Canonical { c1, c2 } => Update::canonical(c1, c2, o.random_draw),
             Rule::Variant1 { c1, c2, alpha } => Update::variant1(c1, c2, alpha, o.random_draw),
             Rule::Variant2 { c1, c2 } => Update::variant2(c1, c2, o.random_draw),
             Rule::Variant3 => Update::gaussian(o.random_draw),
-            Rule::Nepso { .. } if nepso_k.is_some() => Update::nepso(o.random_draw),
+            Rule::Nepso { .. } if eq18 => Update::nepso(o.random_draw),
             // Switched (or nothing finite in the repository yet): eq. (17).
             Rule::Nepso { .. } => Update::gaussian(o.random_draw),
-        };
+        }
+    }
 
+    /// Draw e_best into `scratch.ebest` (box coordinates); whether one exists.
+    fn draw_ebest<D: Draws>(
+        &self,
+        s: &SwarmState,
+        k: usize,
+        scratch: &mut Scratch,
+        rng: &mut D,
+    ) -> bool {
+        let dim = s.dim;
+        scratch.ebest_norm.resize(dim, 0.0);
+        scratch.ebest.resize(dim, 0.0);
+        let repo = s.repository.as_ref().expect("nepso has a repository");
+        let valid = repo
+            .estimated_best(
+                k,
+                self.options.sampling,
+                s.direction,
+                &scratch.q,
+                &scratch.base,
+                rng,
+                &mut scratch.kernel,
+                &mut scratch.ebest_norm,
+            )
+            .is_some();
+        for d in 0..dim {
+            scratch.ebest[d] = s.lower[d] + scratch.ebest_norm[d] * (s.upper[d] - s.lower[d]);
+        }
+        valid
+    }
+
+    /// Move particle `i`: its new velocity from its attractors, the clamp,
+    /// the move and the bounds. `ebest` is used when `ebest_valid` and
+    /// eq. (18) is in force.
+    fn move_particle<D: Draws>(
+        &self,
+        s: &mut SwarmState,
+        i: usize,
+        update: &Update,
+        eq18_active: bool,
+        ebest: Option<&[f64]>,
+        social: &mut Vec<f64>,
+        rng: &mut D,
+    ) {
+        let dim = s.dim;
+        let o = &self.options;
         // Eq. (18) as printed, or eq. (17) with the e_best term added.
-        let eq18 = nepso_k.is_some() && o.nepso_rule == NepsoRule::Eq18;
-        let plus_ebest = nepso_k.is_some() && o.nepso_rule == NepsoRule::Eq17PlusEbest;
+        let eq18 = eq18_active && o.nepso_rule == NepsoRule::Eq18;
+        let plus_ebest = eq18_active && o.nepso_rule == NepsoRule::Eq17PlusEbest;
+        // The two attractors of this rule.
+        let g = s.gbest;
+        let (a_idx, b_is_ebest, b_idx) = match self.rule {
+            Rule::Canonical { .. } | Rule::Variant1 { .. } => {
+                let l = match o.topology {
+                    Topology::Ring => s.ring_best(i, o.ring_radius),
+                    Topology::Global => g,
+                };
+                (i, false, l)
+            }
+            Rule::Variant2 { .. } | Rule::Variant3 => (i, false, g),
+            Rule::Nepso { .. } if eq18 && ebest.is_some() => (g, true, 0),
+            // eq. (17) (repository empty, switched, or eq17_plus_ebest).
+            Rule::Nepso { .. } => (i, false, g),
+        };
+        social.clear();
+        match ebest {
+            Some(e) if b_is_ebest => social.extend_from_slice(e),
+            _ => social.extend_from_slice(s.pbest_of(b_idx)),
+        }
+        let (x, rest) = (i * dim, (i + 1) * dim);
+        let a = &s.pbest[a_idx * dim..(a_idx + 1) * dim];
+        update.apply(
+            &mut s.velocities[x..rest],
+            &s.positions[x..rest],
+            a,
+            social,
+            rng,
+        );
+        if let (true, Some(e)) = (plus_ebest, ebest) {
+            update.add_term(&mut s.velocities[x..rest], &s.positions[x..rest], e, rng);
+        }
+        for d in 0..dim {
+            let w = s.upper[d] - s.lower[d];
+            let v = &mut s.velocities[x + d];
+            *v = clamp_velocity(*v, o.velocity_clamp, w);
+            let p = &mut s.positions[x + d];
+            *p += *v;
+            handle_bound(o.bounds, p, v, s.lower[d], s.upper[d], rng);
+        }
+    }
+
+    /// One synchronous application of the rule to every particle (velocity,
+    /// clamp, move, bounds), all from the bests of the last generation.
+    /// Pure in `(state, rng)`.
+    pub fn step<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
+        let mut scratch = std::mem::take(&mut s.scratch);
+        scratch.social.resize(s.dim, 0.0);
+        scratch.sample.resize(s.dim, 0.0);
+        let plan = self.plan(s, &mut scratch);
         let mut ebest_valid = false;
+        let mut social = std::mem::take(&mut scratch.social);
         for i in 0..s.n {
             // e_best: once per swarm (at particle 0) or for every particle.
-            if let Some(k) = nepso_k {
-                if i == 0 || o.e_best == EBest::PerParticle {
-                    let repo = s.repository.as_ref().expect("nepso has a repository");
-                    ebest_valid = repo
-                        .estimated_best(
-                            k,
-                            o.sampling,
-                            s.direction,
-                            &scratch.q,
-                            &scratch.base,
-                            rng,
-                            &mut scratch.kernel,
-                            &mut scratch.ebest_norm,
-                        )
-                        .is_some();
-                    for d in 0..dim {
-                        scratch.ebest[d] =
-                            s.lower[d] + scratch.ebest_norm[d] * (s.upper[d] - s.lower[d]);
-                    }
+            if let Some(k) = plan.nepso_k {
+                if i == 0 || self.options.e_best == EBest::PerParticle {
+                    ebest_valid = self.draw_ebest(s, k, &mut scratch, rng);
                 }
             }
-            // The two attractors of this rule.
-            let g = s.gbest;
-            let (a_idx, b_is_ebest, b_idx) = match self.rule {
-                Rule::Canonical { .. } | Rule::Variant1 { .. } => {
-                    let l = match o.topology {
-                        Topology::Ring => s.ring_best(i, o.ring_radius),
-                        Topology::Global => g,
-                    };
-                    (i, false, l)
-                }
-                Rule::Variant2 { .. } | Rule::Variant3 => (i, false, g),
-                Rule::Nepso { .. } if eq18 && ebest_valid => (g, true, 0),
-                // eq. (17) (repository empty, switched, or eq17_plus_ebest).
-                Rule::Nepso { .. } => (i, false, g),
-            };
-            scratch.social.clear();
-            if b_is_ebest {
-                scratch.social.extend_from_slice(&scratch.ebest);
-            } else {
-                scratch.social.extend_from_slice(s.pbest_of(b_idx));
-            }
-            let (x, rest) = (i * dim, (i + 1) * dim);
-            let a = &s.pbest[a_idx * dim..(a_idx + 1) * dim];
-            update.apply(
-                &mut s.velocities[x..rest],
-                &s.positions[x..rest],
-                a,
-                &scratch.social,
+            let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
+            self.move_particle(
+                s,
+                i,
+                &plan.update,
+                plan.nepso_k.is_some(),
+                ebest,
+                &mut social,
                 rng,
             );
-            if plus_ebest && ebest_valid {
-                update.add_term(
-                    &mut s.velocities[x..rest],
-                    &s.positions[x..rest],
-                    &scratch.ebest,
-                    rng,
-                );
+        }
+        scratch.social = social;
+        s.scratch = scratch;
+    }
+
+    /// One asynchronous move of particle `s.cursor` (`update =
+    /// "asynchronous"`), from the bests as they are now: every particle told
+    /// before it in this sweep has already updated its pbest and the gbest.
+    /// At particle 0 the sweep's plan is fixed (NEPSO's switch, eq. (18) in
+    /// force, and a per-swarm e_best), and kept in the serialised state so
+    /// that a checkpoint taken mid-sweep resumes exactly. Pure in `(state, rng)`.
+    pub fn step_one<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
+        let i = s.cursor;
+        let mut scratch = std::mem::take(&mut s.scratch);
+        scratch.social.resize(s.dim, 0.0);
+        scratch.sample.resize(s.dim, 0.0);
+        if i == 0 {
+            let plan = self.plan(s, &mut scratch);
+            let mut sweep = SweepPlan {
+                eq18_active: plan.nepso_k.is_some(),
+                ebest: None,
+            };
+            if let (Some(k), EBest::PerSwarm) = (plan.nepso_k, self.options.e_best) {
+                if self.draw_ebest(s, k, &mut scratch, rng) {
+                    sweep.ebest = Some(scratch.ebest.clone());
+                }
             }
-            for d in 0..dim {
-                let w = s.upper[d] - s.lower[d];
-                let v = &mut s.velocities[x + d];
-                *v = clamp_velocity(*v, o.velocity_clamp, w);
-                let p = &mut s.positions[x + d];
-                *p += *v;
-                handle_bound(o.bounds, p, v, s.lower[d], s.upper[d], rng);
+            s.sweep = Some(sweep);
+        }
+        let sweep = s.sweep.clone().unwrap_or_default();
+        let mut own_ebest = None;
+        if let (Rule::Nepso { k, .. }, true, EBest::PerParticle) =
+            (self.rule, sweep.eq18_active, self.options.e_best)
+        {
+            // A fresh e_best from the repository as it is now.
+            let o = &self.options;
+            let repo = s.repository.as_ref().expect("nepso has a repository");
+            repo.kernel_coefficients(o.bandwidth, o.bandwidth_h, &mut scratch.q);
+            repo.prepare(&scratch.q, &mut scratch.base);
+            if self.draw_ebest(s, k, &mut scratch, rng) {
+                own_ebest = Some(scratch.ebest.clone());
             }
         }
+        let ebest = own_ebest.as_deref().or(sweep.ebest.as_deref());
+        let update = self.update(sweep.eq18_active);
+        let mut social = std::mem::take(&mut scratch.social);
+        self.move_particle(s, i, &update, sweep.eq18_active, ebest, &mut social, rng);
+        scratch.social = social;
         s.scratch = scratch;
     }
 
     /// Absorb the evaluations of the current positions.
     pub fn absorb(s: &mut SwarmState, values: &[f64]) {
-        let dim = s.dim;
         for (i, &raw) in values.iter().enumerate() {
-            let v = sanitize(raw, s.direction);
-            if s.direction.better(v, s.pbest_value[i]) {
-                s.pbest_value[i] = v;
-                let (a, b) = (i * dim, (i + 1) * dim);
-                s.pbest[a..b].copy_from_slice(&s.positions[a..b]);
-            }
-            if let Some(repo) = s.repository.as_mut() {
-                let x = &s.positions[i * dim..(i + 1) * dim];
-                let norm = &mut s.scratch.sample;
-                norm.clear();
-                for ((&xd, &lo), &hi) in x.iter().zip(&s.lower).zip(&s.upper) {
-                    norm.push((xd - lo) / (hi - lo));
-                }
-                repo.push(norm, v);
-            }
+            Self::absorb_particle(s, i, raw);
         }
         for i in 0..s.n {
             if s.direction.better(s.pbest_value[i], s.pbest_value[s.gbest]) {
                 s.gbest = i;
             }
+        }
+    }
+
+    /// Absorb the evaluation of particle `i` alone: its pbest, the
+    /// repository, and the gbest at once (the asynchronous update).
+    pub fn absorb_one(s: &mut SwarmState, i: usize, raw: f64) {
+        Self::absorb_particle(s, i, raw);
+        if s.direction.better(s.pbest_value[i], s.pbest_value[s.gbest]) {
+            s.gbest = i;
+        }
+    }
+
+    /// Particle `i`'s pbest and its repository entry (not the gbest).
+    fn absorb_particle(s: &mut SwarmState, i: usize, raw: f64) {
+        let dim = s.dim;
+        let v = sanitize(raw, s.direction);
+        if s.direction.better(v, s.pbest_value[i]) {
+            s.pbest_value[i] = v;
+            let (a, b) = (i * dim, (i + 1) * dim);
+            s.pbest[a..b].copy_from_slice(&s.positions[a..b]);
+        }
+        if let Some(repo) = s.repository.as_mut() {
+            let x = &s.positions[i * dim..(i + 1) * dim];
+            let norm = &mut s.scratch.sample;
+            norm.clear();
+            for ((&xd, &lo), &hi) in x.iter().zip(&s.lower).zip(&s.upper) {
+                norm.push((xd - lo) / (hi - lo));
+            }
+            repo.push(norm, v);
         }
     }
 }
@@ -478,6 +614,20 @@ pub fn update_progress(
     }
 }
 
+/// [`update_progress`] for the evaluations of one particle `x`: counted at
+/// once, but the generation advances only when `completes_generation`.
+pub fn update_progress_partial(
+    progress: &mut Progress,
+    direction: Direction,
+    x: &[f64],
+    evaluations: Vec<Evaluation>,
+    completes_generation: bool,
+) {
+    let before = progress.generation;
+    update_progress(progress, direction, x.len(), x, evaluations);
+    progress.generation = before + usize::from(completes_generation);
+}
+
 impl Solver for SwarmSolver {
     fn init(&self, bounds: &Bounds, direction: Direction, rng: &mut SearchRng) -> SolverState {
         SolverState {
@@ -490,15 +640,28 @@ impl Solver for SwarmSolver {
         }
     }
 
+    /// Synchronous: every particle's position. Asynchronous: ONE particle's
+    /// (the next of the sweep); a generation is then `n` ask/tell pairs.
     fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
         let s = Self::swarm_mut(state);
         assert!(!s.pending, "ask called twice without tell");
-        if s.asked > 0 {
-            self.step(s, rng);
-        }
-        s.asked += 1;
         s.pending = true;
-        s.positions.chunks(s.dim).map(|c| c.to_vec()).collect()
+        match self.options.update {
+            UpdateOrder::Synchronous => {
+                if s.asked > 0 {
+                    self.step(s, rng);
+                }
+                s.asked += 1;
+                s.positions.chunks(s.dim).map(|c| c.to_vec()).collect()
+            }
+            UpdateOrder::Asynchronous => {
+                // The first sweep evaluates the initial swarm as it is.
+                if s.asked > 0 {
+                    self.step_one(s, rng);
+                }
+                vec![s.position(s.cursor).to_vec()]
+            }
+        }
     }
 
     fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, _rng: &mut SearchRng) {
@@ -508,15 +671,37 @@ impl Solver for SwarmSolver {
             other => panic!("swarm solver given a foreign state: {other:?}"),
         };
         assert!(s.pending, "tell called without ask");
-        assert_eq!(
-            evaluations.len(),
-            s.n,
-            "tell needs one evaluation per asked position"
-        );
-        let values: Vec<f64> = evaluations.iter().map(|e| e.value).collect();
-        Self::absorb(s, &values);
         s.pending = false;
-        update_progress(progress, s.direction, s.dim, &s.positions, evaluations);
+        match self.options.update {
+            UpdateOrder::Synchronous => {
+                assert_eq!(
+                    evaluations.len(),
+                    s.n,
+                    "tell needs one evaluation per asked position"
+                );
+                let values: Vec<f64> = evaluations.iter().map(|e| e.value).collect();
+                Self::absorb(s, &values);
+                update_progress(progress, s.direction, s.dim, &s.positions, evaluations);
+            }
+            UpdateOrder::Asynchronous => {
+                assert_eq!(
+                    evaluations.len(),
+                    1,
+                    "asynchronous tell takes one evaluation"
+                );
+                let i = s.cursor;
+                Self::absorb_one(s, i, evaluations[0].value);
+                let x = s.position(i).to_vec();
+                s.cursor += 1;
+                let sweep_done = s.cursor == s.n;
+                if sweep_done {
+                    s.cursor = 0;
+                    s.asked += 1;
+                    s.sweep = None;
+                }
+                update_progress_partial(progress, s.direction, &x, evaluations, sweep_done);
+            }
+        }
     }
 
     fn is_done(&self, state: &SolverState) -> bool {
