@@ -20,7 +20,8 @@
 //! * [`experiment`]: scenario files, seeded runs, checkpoints, CSV outputs,
 //!   sharding and merging;
 //! * [`plot`]: the convergence figures;
-//! * [`seed`]: how every random stream is derived from a scenario seed.
+//! * [`seed`]: how every random stream is derived from a scenario seed;
+//! * [`stats`]: descriptive and paired statistics (Wilcoxon signed-rank).
 //!
 //! Every place where the paper is ambiguous is a named interpretation; see
 //! `docs/INTERPRETATIONS.md`.
@@ -36,3 +37,4 @@ pub mod plot;
 pub mod report;
 pub mod sandbox;
 pub mod seed;
+pub mod stats;

@@ -21,6 +21,8 @@ struct Cli {
 enum Command {
     /// Run a scenario (or a slice of it) and write its outputs.
     Run(cli::run::RunArgs),
+    /// Run every reading of a sweep file and score it against the paper.
+    Sweep(cli::sweep::SweepArgs),
     /// Join the output folders of slices into the files one run writes.
     Merge(cli::merge::MergeArgs),
     /// Run every scenario of scenarios/quick/ (--quick) or scenarios/.
@@ -42,6 +44,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => cli::run::run(a),
+        Command::Sweep(a) => cli::sweep::sweep(a),
         Command::Merge(a) => cli::merge::merge(a),
         Command::Reproduce(a) => cli::reproduce::reproduce(a),
         Command::Scenarios(a) => cli::inspect::scenarios(a),

@@ -13,6 +13,10 @@ fn small() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/small.toml")
 }
 
+fn small_async() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/small-async.toml")
+}
+
 fn biped_small() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/biped-small.toml")
 }
@@ -142,6 +146,12 @@ fn kill_and_resume_matches_whole(scen: &Path, jobs: usize, delay_ms: &str) {
 #[test]
 fn killed_and_resumed_runs_equal_an_uninterrupted_one() {
     kill_and_resume_matches_whole(&small(), 9, "15");
+}
+
+/// Under `update = "asynchronous"` (one ask per particle) too.
+#[test]
+fn killed_and_resumed_asynchronous_runs_equal_an_uninterrupted_one() {
+    kill_and_resume_matches_whole(&small_async(), 9, "15");
 }
 
 #[test]

@@ -71,6 +71,12 @@ fn small_scenario_matches_the_golden_files() {
     check("small", &["curves.csv", "summary.csv"]);
 }
 
+/// The same with `update = "asynchronous"` and paired seeding.
+#[test]
+fn small_asynchronous_scenario_matches_the_golden_files() {
+    check("small-async", &["curves.csv", "summary.csv"]);
+}
+
 #[test]
 fn small_cpg_search_matches_the_golden_files() {
     check(

@@ -6,3 +6,4 @@ pub mod inspect;
 pub mod merge;
 pub mod reproduce;
 pub mod run;
+pub mod sweep;

@@ -24,6 +24,7 @@ pub mod scenario;
 pub mod seeding;
 pub mod setup;
 pub mod store;
+pub mod sweep;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;

@@ -195,6 +195,18 @@ impl LoadedScenario {
 
     /// Parse and validate `text`, reporting errors against `path`.
     pub fn from_text(path: &Path, text: String) -> Result<Self, ScenarioError> {
+        if let Ok(t) = toml::from_str::<toml::Table>(&text) {
+            if t.contains_key("sweep") {
+                return Err(ScenarioError {
+                    file: path.to_path_buf(),
+                    field: "sweep".into(),
+                    line: locate(&text, "sweep", ""),
+                    message:
+                        "this file is a sweep (it has a [sweep] table): run it with `nepso sweep`"
+                            .into(),
+                });
+            }
+        }
         let scenario: Scenario = toml::from_str(&text).map_err(|e| {
             let (field, line) = match e.span() {
                 Some(span) => {

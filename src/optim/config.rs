@@ -228,6 +228,37 @@ pub fn validate_options(method: &MethodConfig, o: &SwarmOptions) -> Result<(), C
     Ok(())
 }
 
+/// The options `algorithm` reads, with every other field at its default:
+/// two option sets with the same effective options give the same runs, so
+/// a sweep runs such cells once. The list per algorithm mirrors what
+/// `swarm.rs` reads (tested in `tests/sweep.rs`: changing a dropped field
+/// changes no run).
+pub fn effective_options(algorithm: Algorithm, o: &SwarmOptions) -> SwarmOptions {
+    let d = SwarmOptions::default();
+    let mut e = o.clone();
+    let lbest = matches!(algorithm, Algorithm::Canonical | Algorithm::Variant1);
+    if !lbest {
+        e.topology = d.topology;
+        e.ring_radius = d.ring_radius;
+    }
+    if algorithm != Algorithm::Nepso {
+        e.bandwidth = d.bandwidth;
+        e.bandwidth_h = d.bandwidth_h;
+        e.sampling = d.sampling;
+        e.e_best = d.e_best;
+        e.when_full = d.when_full;
+        e.nepso_rule = d.nepso_rule;
+    }
+    if matches!(algorithm, Algorithm::Cmaes | Algorithm::Random) {
+        // The baselines read only the budget.
+        e = SwarmOptions {
+            initial_swarm: o.initial_swarm,
+            ..d
+        };
+    }
+    e
+}
+
 /// Build the solver a method describes.
 pub fn build_solver(
     method: &MethodConfig,

@@ -57,8 +57,6 @@ pub enum Rule {
 struct Plan {
     /// NEPSO's K while eq. (18) is in force (kernel coefficients ready).
     nepso_k: Option<usize>,
-    /// The rule's update.
-    update: Update,
 }
 
 /// The per-sweep choices of the asynchronous update, fixed at particle 0
@@ -348,10 +346,7 @@ impl SwarmSolver {
                 nepso_k = Some(k);
             }
         }
-        Plan {
-            nepso_k,
-            update: self.update(nepso_k.is_some()),
-        }
+        Plan { nepso_k }
     }
 
     /// The update of the rule (`eq18`: NEPSO's eq. (18) is in force).
@@ -405,7 +400,6 @@ impl SwarmSolver {
         &self,
         s: &mut SwarmState,
         i: usize,
-        update: &Update,
         eq18_active: bool,
         ebest: Option<&[f64]>,
         social: &mut Vec<f64>,
@@ -413,6 +407,7 @@ impl SwarmSolver {
     ) {
         let dim = s.dim;
         let o = &self.options;
+        let update = self.update(eq18_active);
         // Eq. (18) as printed, or eq. (17) with the e_best term added.
         let eq18 = eq18_active && o.nepso_rule == NepsoRule::Eq18;
         let plus_ebest = eq18_active && o.nepso_rule == NepsoRule::Eq17PlusEbest;
@@ -476,15 +471,7 @@ impl SwarmSolver {
                 }
             }
             let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
-            self.move_particle(
-                s,
-                i,
-                &plan.update,
-                plan.nepso_k.is_some(),
-                ebest,
-                &mut social,
-                rng,
-            );
+            self.move_particle(s, i, plan.nepso_k.is_some(), ebest, &mut social, rng);
         }
         scratch.social = social;
         s.scratch = scratch;
@@ -529,9 +516,8 @@ impl SwarmSolver {
             }
         }
         let ebest = own_ebest.as_deref().or(sweep.ebest.as_deref());
-        let update = self.update(sweep.eq18_active);
         let mut social = std::mem::take(&mut scratch.social);
-        self.move_particle(s, i, &update, sweep.eq18_active, ebest, &mut social, rng);
+        self.move_particle(s, i, sweep.eq18_active, ebest, &mut social, rng);
         scratch.social = social;
         s.scratch = scratch;
     }

@@ -1,0 +1,127 @@
+//! `nepso sweep`: every reading of a sweep file, in-process and in
+//! parallel, scored against the paper; optionally only the best readings of
+//! an earlier sweep, on a fresh seed block (the confirmation).
+
+use crate::experiment::sweep::{report, run_sweep, Sweep, SweepOptions};
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `nepso sweep`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    /// The sweep file (TOML with a `[sweep]` table), e.g.
+    /// scenarios/study/numerical.toml.
+    pub sweep: PathBuf,
+    /// Output folder [default: results/<sweep.name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores]. The CSVs do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Replace the sweep's seed block (`sweep.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Replace the sweep's runs per method (`sweep.runs`).
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Confirmation: run only the best `--top` readings of this earlier
+    /// `readings.csv` (ranked by fit there), plus the `base` reading.
+    #[arg(long, value_name = "READINGS_CSV")]
+    pub confirm: Option<PathBuf>,
+    /// How many readings `--confirm` takes.
+    #[arg(long, default_value_t = 20, requires = "confirm")]
+    pub top: usize,
+    /// Write nothing but the readings' names (a dry run).
+    #[arg(long)]
+    pub list: bool,
+    /// No progress lines.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// The `reading` column of the first `top` data rows of a `readings.csv`.
+fn top_readings(path: &Path, top: usize) -> Result<Vec<String>> {
+    let mut rdr =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let idx = rdr
+        .headers()?
+        .iter()
+        .position(|h| h == "reading")
+        .with_context(|| format!("{} has no `reading` column", path.display()))?;
+    let mut names = vec!["base".to_string()];
+    for (line, rec) in rdr.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: row {}", path.display(), line + 2))?;
+        if names.len() > top {
+            break;
+        }
+        let name = rec.get(idx).unwrap_or_default().to_string();
+        if !names.contains(&name) {
+            names.push(name);
+        }
+    }
+    Ok(names)
+}
+
+/// Run `nepso sweep`.
+pub fn sweep(args: &SweepArgs) -> Result<()> {
+    let sw = Sweep::load_with(&args.sweep, args.seed, args.runs)?;
+    let only = match &args.confirm {
+        Some(p) => Some(top_readings(p, args.top)?),
+        None => None,
+    };
+    if args.list {
+        for r in sw.readings()? {
+            if only.as_ref().is_none_or(|o| o.contains(&r.name)) {
+                println!("{}", r.name);
+            }
+        }
+        return Ok(());
+    }
+    let name = sw.spec.name.clone().unwrap_or_else(|| "sweep".into());
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("results").join(&name));
+    let opts = SweepOptions {
+        threads: args.threads,
+        progress: !args.quiet,
+        only,
+    };
+    let res = run_sweep(&sw, &opts)?;
+    let scores = report::score(&res, &sw.spec)?;
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let write = |file: &str, text: String| -> Result<()> {
+        let p = out.join(file);
+        std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))
+    };
+    write("sweep.csv", report::sweep_csv(&res, &sw.spec, &scores))?;
+    write(
+        "readings.csv",
+        report::readings_csv(&res, &sw.spec, &scores),
+    )?;
+    write("sensitivity.csv", report::sensitivity_csv(&res, &scores))?;
+    std::fs::copy(&args.sweep, out.join("sweep.toml"))
+        .with_context(|| format!("copying {}", args.sweep.display()))?;
+    let rate = res.readings.len() as f64 / res.seconds.max(1e-9);
+    eprintln!(
+        "{} readings ({} distinct jobs, {} runs) in {:.1} s: {:.1} readings/s, {:.0} runs/s -> {}",
+        res.readings.len(),
+        res.distinct_jobs,
+        res.runs_executed,
+        res.seconds,
+        rate,
+        res.runs_executed as f64 / res.seconds.max(1e-9),
+        out.display()
+    );
+    let order = report::ranking(&scores);
+    for &ri in order.iter().take(5) {
+        eprintln!(
+            "  fit {:.3}  claims {}/{}  {}",
+            scores[ri].fit,
+            scores[ri].claims.iter().filter(|c| c.0).count(),
+            scores[ri].claims.len(),
+            res.readings[ri].name
+        );
+    }
+    Ok(())
+}

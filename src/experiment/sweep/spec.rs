@@ -1,0 +1,121 @@
+//! The `[sweep]` table: which readings a sweep runs, on which base
+//! scenarios, with which seed block, and which of the paper's claims it
+//! checks.
+
+use crate::experiment::scenario::Seeding;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// How the axes combine into readings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepMode {
+    /// Every combination of the axes' values (the cartesian product).
+    #[default]
+    Product,
+    /// Each value of each axis alone, every other field at the base.
+    OneAtATime,
+}
+
+/// One of the paper's qualitative claims, checked for every reading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum Claim {
+    /// `method` has the best mean of the `among` methods on `base`.
+    Best {
+        /// Column name in `readings.csv`.
+        name: String,
+        /// The base scenario (its key in `[sweep.bases]`, or `self`).
+        base: String,
+        /// The method label claimed best.
+        method: String,
+        /// The method labels compared (all methods of the base if empty).
+        #[serde(default)]
+        among: Vec<String>,
+    },
+    /// Every one of `methods` has a mean below `threshold` on `base`.
+    Solved {
+        /// Column name in `readings.csv`.
+        name: String,
+        /// The base scenario.
+        base: String,
+        /// The method labels that must have solved it.
+        methods: Vec<String>,
+        /// The threshold on the mean best value.
+        threshold: f64,
+    },
+}
+
+impl Claim {
+    /// The claim's column name.
+    pub fn name(&self) -> &str {
+        match self {
+            Claim::Best { name, .. } | Claim::Solved { name, .. } => name,
+        }
+    }
+    /// The base it is about.
+    pub fn base(&self) -> &str {
+        match self {
+            Claim::Best { base, .. } | Claim::Solved { base, .. } => base,
+        }
+    }
+}
+
+/// `[sweep]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSection {
+    /// Output folder name under `results/` (default: the base's
+    /// `experiment.name` plus `-sweep`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// How the axes combine; default `product`.
+    #[serde(default)]
+    pub mode: SweepMode,
+    /// Base scenarios: a label and a path relative to this file. Empty: the
+    /// file itself (without `[sweep]`) is the one base, labelled `self`.
+    #[serde(default)]
+    pub bases: BTreeMap<String, String>,
+    /// Dotted key path -> list of values. A path may start with `LABEL:` to
+    /// apply to one base only; `methods.SEL.FIELD` sets FIELD of every
+    /// method whose `algorithm` or `name` is SEL.
+    #[serde(default)]
+    pub axes: toml::Table,
+    /// Explicit named readings: `name` plus dotted keys.
+    #[serde(default)]
+    pub cases: Vec<toml::Table>,
+    /// Run the bases unchanged as a reading named `base` (first); default true.
+    #[serde(default = "yes")]
+    pub include_base: bool,
+    /// The seed block: replaces every base's `experiment.seed`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Runs per method: replaces every base's `experiment.runs`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runs: Option<usize>,
+    /// Seeding of every reading; default `paired` (a sweep compares).
+    #[serde(default = "paired")]
+    pub seeding: Seeding,
+    /// Keep only the methods with these `algorithm` names (all if empty).
+    #[serde(default)]
+    pub algorithms: Vec<String>,
+    /// The method label whose paired differences against every other method
+    /// are reported; default `NEPSO`.
+    #[serde(default = "nepso")]
+    pub reference: String,
+    /// The paper's qualitative claims, one column each in `readings.csv`.
+    #[serde(default)]
+    pub claims: Vec<Claim>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn paired() -> Seeding {
+    Seeding::Paired
+}
+
+fn nepso() -> String {
+    "NEPSO".to_string()
+}
