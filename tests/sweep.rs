@@ -155,8 +155,10 @@ fn dropped_options_change_no_run() {
         }
     }
     // NEPSO reads its sampling domain.
-    let mut o = nepso::optim::SwarmOptions::default();
-    o.sampling = Sampling::Entries;
+    let o = nepso::optim::SwarmOptions {
+        sampling: Sampling::Entries,
+        ..Default::default()
+    };
     assert_ne!(
         effective_options(Algorithm::Nepso, &o),
         effective_options(Algorithm::Nepso, &Default::default())
