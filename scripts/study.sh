@@ -1,45 +1,46 @@
 #!/usr/bin/env bash
-# The interpretation study of the numerical experiments (Tables 6-9), redone
-# with one command from the repository root:
+# The numerical interpretation study (Tables 6-9), with one command from the
+# repository root (docs/study-numerical.md explains every step):
 #
-#   scripts/study.sh            # build, run everything, regenerate the report
+#   bash scripts/study.sh
 #
-# 1. runs the four main scenarios (scenarios/table6-9*.toml) into
-#    results/table6-rosenbrock/ ... results/table9-rastrigin/;
-# 2. runs every scenarios/study/*.toml into results/study/<name>/;
-# 3. writes results/study/report.md with `nepso report` (pasted into
-#    docs/study-numerical.md).
-# Per-job records (runs/) and checkpoints/ are deleted afterwards, and for
-# the study folders also curves.csv and convergence.png (regenerable, and
-# together ~100 MB); the summaries, scenario copies and SVG figures stay.
-# The scenario files themselves are written by scripts/make-study-scenarios.py.
+# 1. selection: every reading of scenarios/study/numerical.toml (6145
+#    readings x 4 functions x 5 methods, 20 paired runs, seed 1001);
+# 2. confirmation: its best 20 readings and `base` (the literal reading) on a
+#    fresh block (seed 2002, 100 paired runs), ranked there;
+# 3. neighbourhood: the best confirmed reading with one field changed at a
+#    time (scenarios/study/neighbourhood.toml, seed 3003, 100 runs);
+# 4. the two profiles, scenarios/literal/ and scenarios/paper-fit/, on the
+#    confirmation block (their summaries equal the confirmation's cells);
+# 5. the default-interpretation Tables 6-9 (scenarios/table*.toml, as before).
+# An interrupted sweep continues where it stopped when run again.
+# results/study/selection/sweep.csv (~40 MB) is not committed; step 1 writes it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 nepso=./target/release/nepso
 
+"$nepso" sweep scenarios/study/numerical.toml --out results/study/selection --quiet
+"$nepso" sweep scenarios/study/numerical.toml --confirm results/study/selection/readings.csv \
+    --top 20 --seed 2002 --runs 100 --out results/study/confirmation --quiet
+"$nepso" sweep scenarios/study/neighbourhood.toml --out results/study/neighbourhood --quiet
+
+for prof in literal paper-fit; do
+    for f in scenarios/"$prof"/*.toml; do
+        out="results/$prof/$(basename "$f" .toml)"
+        "$nepso" run "$f" --out "$out" --quiet --checkpoint-secs 5 --force > /dev/null
+        rm -rf "$out/runs" "$out/checkpoints"
+    done
+done
+
 for f in scenarios/table6-rosenbrock.toml scenarios/table7-sphere.toml \
          scenarios/table8-griewank.toml scenarios/table9-rastrigin.toml; do
     out="results/$(basename "$f" .toml)"
-    "$nepso" run "$f" --out "$out" --quiet --checkpoint-secs 5 --force
+    "$nepso" run "$f" --out "$out" --quiet --checkpoint-secs 5 --force > /dev/null
     rm -rf "$out/runs" "$out/checkpoints"
 done
 
-"$nepso" check scenarios/study/*.toml > /dev/null
-for f in scenarios/study/*.toml; do
-    out="results/study/$(basename "$f" .toml)"
-    "$nepso" run "$f" --out "$out" --quiet --checkpoint-secs 5 --force > /dev/null
-    rm -rf "$out/runs" "$out/checkpoints" "$out/curves.csv" "$out/convergence.png"
-done
-
-# Main scenarios first, then the study folders grouped by function (the
-# report groups its cross-tables by test function anyway).
-dirs=(results/table6-rosenbrock results/table7-sphere results/table8-griewank results/table9-rastrigin)
-for fun in rosenbrock sphere griewank griewank4000 rastrigin; do
-    dirs+=(results/study/"$fun"-*)
-done
-dirs+=(results/study/griewank4000)
-"$nepso" report "${dirs[@]}" --out results/study/report.md
-# Tables 6-9 alone (the default interpretation beside the paper).
-"$nepso" report "${dirs[@]:0:4}" --out results/study/tables.md
-echo "wrote results/study/report.md, results/study/tables.md"
+"$nepso" report results/literal/* results/paper-fit/* --out results/study/profiles.md
+"$nepso" report results/table6-rosenbrock results/table7-sphere results/table8-griewank \
+    results/table9-rastrigin --out results/study/tables.md
+echo "wrote results/study/{selection,confirmation,neighbourhood}/, results/literal/, results/paper-fit/, results/study/profiles.md"

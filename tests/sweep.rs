@@ -213,7 +213,7 @@ fn run_golden(threads: usize) -> (String, String) {
         &SweepOptions {
             threads: Some(threads),
             progress: false,
-            only: None,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -276,4 +276,29 @@ fn golden_tiny_sweep() {
         let mean: f64 = line[col("mean_best")].parse().unwrap();
         assert_eq!(mean, row.mean_best, "{}", row.method);
     }
+}
+
+/// A sweep stopped after a few chunks leaves its progress file; the same
+/// sweep run again continues from it and writes the uninterrupted bytes.
+#[test]
+fn interrupted_sweep_continues_from_its_progress_file() {
+    let whole = run_golden(1);
+    let s = Sweep::load(&golden("sweep-small.toml")).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("sweep-progress.cbor");
+    let opts = |max_chunks| SweepOptions {
+        threads: Some(2),
+        progress_file: Some(file.clone()),
+        chunk: 7,
+        max_chunks,
+        ..Default::default()
+    };
+    let err = run_sweep(&s, &opts(Some(3))).unwrap_err().to_string();
+    assert!(err.contains("21 of"), "{err}");
+    assert!(file.exists());
+    let res = run_sweep(&s, &opts(None)).unwrap();
+    assert!(!file.exists(), "removed once the sweep is whole");
+    let sc = report::score(&res, &s.spec).unwrap();
+    assert_eq!(report::sweep_csv(&res, &s.spec, &sc), whole.0);
+    assert_eq!(report::readings_csv(&res, &s.spec, &sc), whole.1);
 }

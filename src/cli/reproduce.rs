@@ -12,7 +12,8 @@ use std::time::Duration;
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReproduceArgs {
     /// Run the small scenarios of `<dir>/quick/` (minutes on 2 cores) instead
-    /// of the full ones of `<dir>/`.
+    /// of the full ones of `<dir>/` (each with its `literal/` and
+    /// `paper-fit/` profile folders).
     #[arg(long)]
     pub quick: bool,
     /// The scenario folder.
@@ -37,6 +38,10 @@ pub struct ReproduceArgs {
     pub no_timing: bool,
 }
 
+/// Sub-folders of the scenario folder that `reproduce` runs too: the
+/// literal and the paper-fit profile of Tables 6-9.
+pub const PROFILE_DIRS: [&str; 2] = ["literal", "paper-fit"];
+
 /// Run `nepso reproduce`.
 pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     experiment::install_interrupt_handler();
@@ -45,7 +50,14 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     } else {
         args.dir.clone()
     };
-    let files = toml_files(&dir)?;
+    // The table scenarios, then the two profiles of the numerical study.
+    let mut files = toml_files(&dir)?;
+    for sub in PROFILE_DIRS {
+        let d = dir.join(sub);
+        if d.is_dir() {
+            files.extend(toml_files(&d)?);
+        }
+    }
     if files.is_empty() {
         anyhow::bail!("no scenario (*.toml) in {}", dir.display());
     }

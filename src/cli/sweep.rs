@@ -82,14 +82,17 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(&name));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    crate::experiment::install_interrupt_handler();
     let opts = SweepOptions {
         threads: args.threads,
         progress: !args.quiet,
         only,
+        progress_file: Some(out.join("sweep-progress.cbor")),
+        ..Default::default()
     };
     let res = run_sweep(&sw, &opts)?;
     let scores = report::score(&res, &sw.spec)?;
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let write = |file: &str, text: String| -> Result<()> {
         let p = out.join(file);
         std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))

@@ -13,11 +13,14 @@ use super::expand::{ReadingSpec, Sweep};
 use crate::experiment::scenario::ScenarioError;
 use crate::experiment::seeding::start_job;
 use crate::experiment::setup::Experiment;
+use crate::experiment::store;
 use crate::optim::config::effective_options;
 use crate::optim::Direction;
 use anyhow::{Context, Result};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -63,6 +66,25 @@ pub struct SweepOptions {
     pub progress: bool,
     /// Run only these readings (by name), in the sweep's order.
     pub only: Option<Vec<String>>,
+    /// Save the finished runs here after every chunk, and continue from
+    /// this file when it belongs to the same jobs: an interrupted sweep
+    /// (Ctrl-C, a kill) loses at most one chunk. Deleted at the end.
+    pub progress_file: Option<PathBuf>,
+    /// Runs between two saves of the progress file (0: 4096).
+    pub chunk: usize,
+    /// Test hook: stop as if interrupted after this many chunks.
+    pub max_chunks: Option<usize>,
+}
+
+/// Runs between two saves of the progress file, by default.
+const CHUNK: usize = 4096;
+
+/// The progress file: the finished values of the first `done` units of the
+/// jobs whose keys hash to `jobs_hash`.
+#[derive(Debug, Serialize, Deserialize)]
+struct Partial {
+    jobs_hash: String,
+    values: Vec<f64>,
 }
 
 struct Job {
@@ -92,6 +114,7 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
     // Build every (reading, base) experiment; key every cell.
     let mut exps: Vec<Experiment> = Vec::with_capacity(readings.len() * nb);
     let mut keys: BTreeMap<String, usize> = BTreeMap::new();
+    let mut key_list: Vec<String> = Vec::new();
     let mut jobs: Vec<Job> = Vec::new();
     let mut cell_job: Vec<Vec<Vec<usize>>> = Vec::with_capacity(readings.len());
     let mut bases: Vec<BaseInfo> = Vec::new();
@@ -127,15 +150,20 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
                     effective_options(m.algorithm, &s.interpretation),
                 ))
                 .context("keying a sweep cell")?;
-                let next = jobs.len();
-                let j = *keys.entry(key).or_insert(next);
-                if j == next {
-                    jobs.push(Job {
-                        exp: exps.len(),
-                        method: mi,
-                        runs: e.runs,
-                    });
-                }
+                let j = match keys.get(&key) {
+                    Some(&j) => j,
+                    None => {
+                        let j = jobs.len();
+                        keys.insert(key.clone(), j);
+                        key_list.push(key);
+                        jobs.push(Job {
+                            exp: exps.len(),
+                            method: mi,
+                            runs: e.runs,
+                        });
+                        j
+                    }
+                };
                 per_method.push(j);
             }
             per_base.push(per_method);
@@ -157,29 +185,97 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
         .num_threads(opts.threads.unwrap_or(0))
         .build()
         .context("building the thread pool")?;
-    let values: Vec<f64> = pool.install(|| {
-        units
-            .par_iter()
-            .map(|&(j, run)| {
-                let job = &jobs[j];
-                let v = run_one(&exps[job.exp], job.method, run);
-                let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+    // Continue from the progress file when it belongs to these very jobs.
+    let jobs_hash = format!(
+        "{:016x}",
+        crate::seed::fnv1a(&format!(
+            "{:?}",
+            (&key_list, jobs.iter().map(|j| j.runs).collect::<Vec<_>>())
+        ))
+    );
+    let mut values: Vec<f64> = Vec::with_capacity(total);
+    if let Some(p) = &opts.progress_file {
+        if let Some(partial) = store::load::<Partial>(p)? {
+            if partial.jobs_hash == jobs_hash && partial.values.len() <= total {
+                values = partial.values;
+                done.store(values.len(), Ordering::Relaxed);
                 if opts.progress {
-                    let mut last = last_print.lock().expect("progress lock");
-                    if last.elapsed().as_secs_f64() >= 2.0 || k == total {
-                        *last = Instant::now();
-                        let s = t0.elapsed().as_secs_f64();
-                        let left = s / k as f64 * (total - k) as f64;
-                        eprintln!(
-                            "sweep: {k}/{total} runs ({:.1} %), {s:.0} s, about {left:.0} s left",
-                            100.0 * k as f64 / total as f64
-                        );
-                    }
+                    eprintln!(
+                        "sweep: continuing after {} of {total} runs ({})",
+                        values.len(),
+                        p.display()
+                    );
                 }
-                v
-            })
-            .collect()
-    });
+            }
+        }
+    }
+    let resumed = values.len();
+    let chunk_len = if opts.chunk == 0 { CHUNK } else { opts.chunk };
+    let mut chunks = 0;
+    while values.len() < total {
+        let hook = opts.max_chunks.is_some_and(|m| chunks >= m);
+        chunks += 1;
+        if crate::experiment::stop_requested() || hook {
+            if let Some(p) = &opts.progress_file {
+                store::save(
+                    p,
+                    &Partial {
+                        jobs_hash: jobs_hash.clone(),
+                        values,
+                    },
+                )?;
+                anyhow::bail!(
+                    "interrupted: {} of {total} runs are saved in {}; run the same command again to continue",
+                    done.load(Ordering::Relaxed),
+                    p.display()
+                );
+            }
+            anyhow::bail!("interrupted");
+        }
+        let from = values.len();
+        let to = (from + chunk_len).min(total);
+        let chunk: Vec<f64> = pool.install(|| {
+            units[from..to]
+                .par_iter()
+                .map(|&(j, run)| {
+                    let job = &jobs[j];
+                    let v = run_one(&exps[job.exp], job.method, run);
+                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    if opts.progress {
+                        let mut last = last_print.lock().expect("progress lock");
+                        if last.elapsed().as_secs_f64() >= 2.0 || k == total {
+                            *last = Instant::now();
+                            let s = t0.elapsed().as_secs_f64();
+                            let new = k.saturating_sub(resumed).max(1);
+                            let left = s / new as f64 * (total - k) as f64;
+                            eprintln!(
+                                "sweep: {k}/{total} runs ({:.1} %), {s:.0} s, about {left:.0} s left",
+                                100.0 * k as f64 / total as f64
+                            );
+                        }
+                    }
+                    v
+                })
+                .collect()
+        });
+        values.extend(chunk);
+        if let (Some(p), true) = (&opts.progress_file, values.len() < total) {
+            store::save(
+                p,
+                &Partial {
+                    jobs_hash: jobs_hash.clone(),
+                    values: values.clone(),
+                },
+            )?;
+        }
+    }
+    if let Some(p) = &opts.progress_file {
+        match std::fs::remove_file(p) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e).with_context(|| format!("removing {}", p.display())),
+        }
+    }
     let seconds = t0.elapsed().as_secs_f64();
     // Back from the flat list to each job's runs.
     let mut per_job: Vec<Arc<Vec<f64>>> = Vec::with_capacity(jobs.len());

@@ -304,6 +304,9 @@ impl Sweep {
             self.check_label(key, &field)?;
             axes.push((key.clone(), list));
         }
+        for key in self.spec.fixed.keys() {
+            self.check_label(key, &format!("sweep.fixed.{key}"))?;
+        }
         let mut out = Vec::new();
         if self.spec.include_base {
             out.push(ReadingSpec {
@@ -405,7 +408,12 @@ impl Sweep {
     pub fn instantiate(&self, r: &ReadingSpec, b: usize) -> Result<LoadedScenario, ScenarioError> {
         let base = &self.bases[b];
         let mut table = base.table.clone();
-        for (key, value) in &r.overrides {
+        for (key, value) in self
+            .spec
+            .fixed
+            .iter()
+            .chain(r.overrides.iter().map(|(k, v)| (k, v)))
+        {
             let path = match key.split_once(':') {
                 Some((label, rest)) if label == base.label => rest,
                 Some(_) => continue,

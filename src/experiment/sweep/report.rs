@@ -299,10 +299,11 @@ pub fn readings_csv(res: &SweepResults, spec: &SweepSection, scores: &[ReadingSc
 }
 
 /// `sensitivity.csv`: for each axis and value, how many readings give the
-/// axis that value, their mean fit and their best fit. The spread of an
-/// axis's mean fits says how much that reading moves the fit.
+/// axis that value, their median, mean and best fit. The spread of an
+/// axis's median fits says how much that reading moves the fit (the median,
+/// because a few readings with exact-zero means have enormous fits).
 pub fn sensitivity_csv(res: &SweepResults, scores: &[ReadingScore]) -> String {
-    let mut s = String::from("axis,value,readings,mean_fit,best_fit,axis_spread\n");
+    let mut s = String::from("axis,value,readings,median_fit,mean_fit,best_fit,axis_spread\n");
     for col in axis_columns(res) {
         let mut groups: Vec<(String, Vec<f64>)> = Vec::new();
         for (ri, r) in res.readings.iter().enumerate() {
@@ -315,19 +316,22 @@ pub fn sensitivity_csv(res: &SweepResults, scores: &[ReadingScore]) -> String {
                 }
             }
         }
-        let means: Vec<f64> = groups.iter().map(|(_, f)| Describe::of(f).mean).collect();
-        let spread = means.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-            - means.iter().copied().fold(f64::INFINITY, f64::min);
-        for ((value, fits), mean) in groups.iter().zip(&means) {
-            let best = fits.iter().copied().fold(f64::INFINITY, f64::min);
+        let desc: Vec<Describe> = groups.iter().map(|(_, f)| Describe::of(f)).collect();
+        let spread = desc
+            .iter()
+            .map(|d| d.median)
+            .fold(f64::NEG_INFINITY, f64::max)
+            - desc.iter().map(|d| d.median).fold(f64::INFINITY, f64::min);
+        for ((value, fits), d) in groups.iter().zip(&desc) {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{}",
                 csv_field(&col),
                 csv_field(value),
                 fits.len(),
-                num(*mean),
-                num(best),
+                num(d.median),
+                num(d.mean),
+                num(d.min),
                 num(spread)
             );
         }

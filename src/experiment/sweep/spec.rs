@@ -81,6 +81,11 @@ pub struct SweepSection {
     /// method whose `algorithm` or `name` is SEL.
     #[serde(default)]
     pub axes: toml::Table,
+    /// Overrides applied to every reading (the `base` reading included),
+    /// before the axes: a neighbourhood study around one reading fixes that
+    /// reading here and varies one axis at a time. Dotted keys, as the axes.
+    #[serde(default)]
+    pub fixed: toml::Table,
     /// Explicit named readings: `name` plus dotted keys.
     #[serde(default)]
     pub cases: Vec<toml::Table>,
