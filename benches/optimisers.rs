@@ -4,11 +4,15 @@
 //! per method, and the medians over rounds are printed with the NEPSO /
 //! canonical PSO ratio (the paper's is 19864.479 / 5599.437 = 3.55).
 //!
+//! Also asynchronous NEPSO (`update = "asynchronous"`, one ask per
+//! particle) against synchronous NEPSO (target <= 1.2), and the sweep's
+//! throughput: readings per second of a small sweep on Tables 6-9.
+//!
 //! `cargo bench --bench optimisers [-- rounds batch]`
 
 use nepso::functions::by_name;
 use nepso::optim::config::Algorithm;
-use nepso::optim::options::EBest;
+use nepso::optim::options::{EBest, UpdateOrder};
 use nepso::optim::{build_solver, MethodConfig, Problem, Solver, SwarmOptions};
 use nepso::seed::run_rng;
 use std::hint::black_box;
@@ -78,6 +82,14 @@ fn main() {
         "NEPSO (e_best per particle)".into(),
         build_solver(&nepso, &per_particle).expect("valid"),
     ));
+    let asynchronous = SwarmOptions {
+        update: UpdateOrder::Asynchronous,
+        ..SwarmOptions::default()
+    };
+    methods.push((
+        "NEPSO (asynchronous)".into(),
+        build_solver(&nepso, &asynchronous).expect("valid"),
+    ));
 
     let mut total: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     let mut own: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
@@ -124,5 +136,33 @@ fn main() {
         "  ratio NEPSO / canonical PSO, e_best per particle:        {:.2} per run, {:.2} without evaluations",
         med[7].0 / c,
         med[7].1 / co
+    );
+    println!(
+        "  ratio NEPSO asynchronous / synchronous:                  {:.2} per run, {:.2} without evaluations  (target <= 1.2)",
+        med[8].0 / med[4].0,
+        med[8].1 / med[4].1
+    );
+    sweep_throughput();
+}
+
+/// Readings per second of `nepso sweep` on a small sweep of the four table
+/// scenarios (wall time, all cores; distinct jobs are what costs).
+fn sweep_throughput() {
+    use nepso::experiment::sweep::{run_sweep, Sweep, SweepOptions};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = format!(
+        "[sweep]\nseed = 1\nruns = 20\nalgorithms = [\"canonical\", \"variant1\", \"variant2\", \"variant3\", \"nepso\"]\n[sweep.bases]\nrosenbrock = \"{0}/scenarios/table6-rosenbrock.toml\"\nsphere = \"{0}/scenarios/table7-sphere.toml\"\ngriewank = \"{0}/scenarios/table8-griewank.toml\"\nrastrigin = \"{0}/scenarios/table9-rastrigin.toml\"\n[sweep.axes]\n\"interpretation.update\" = [\"synchronous\", \"asynchronous\"]\n\"interpretation.velocity_clamp\" = [0.2, 0.5, 1.0, \"none\"]\n\"interpretation.when_full\" = [\"keep_eq18\", \"switch_eq17\"]\n\"methods.variant1.alpha\" = [1.66, 0.66]\n",
+        root.display()
+    );
+    let sweep = Sweep::from_text(&root.join("bench-sweep.toml"), &text).expect("a valid sweep");
+    let res = run_sweep(&sweep, &SweepOptions::default()).expect("the sweep runs");
+    println!(
+        "sweep: {} readings x 4 functions x 5 methods x 20 runs ({} distinct jobs, {} runs) in {:.2} s wall: {:.1} readings/s, {:.0} runs/s",
+        res.readings.len(),
+        res.distinct_jobs,
+        res.runs_executed,
+        res.seconds,
+        res.readings.len() as f64 / res.seconds,
+        res.runs_executed as f64 / res.seconds
     );
 }

@@ -16,10 +16,34 @@ pub struct ReportArgs {
     /// Mean best below which a method counts as having solved Sphere.
     #[arg(long, default_value_t = 1e-8)]
     pub solved_threshold: f64,
+    /// The folders are `nepso sweep` outputs: print their best readings,
+    /// the cells of `base` and the best reading, and the sensitivity.
+    #[arg(long)]
+    pub sweep: bool,
+    /// With --sweep: how many readings to list.
+    #[arg(long, default_value_t = 20)]
+    pub top: usize,
 }
 
 /// Run `nepso report`.
 pub fn report(args: &ReportArgs) -> Result<()> {
+    if args.sweep {
+        let mut text = String::new();
+        for d in &args.dirs {
+            text.push_str(&super::sweep::sweep_markdown(d, args.top)?);
+            let best = best_reading(d)?;
+            text.push_str(&format!(
+                "Cells of `base` and the best reading (rank 1) in {}:\n\n",
+                d.display()
+            ));
+            text.push_str(&super::sweep::cells_markdown(d, "base", &best)?);
+            if d.join("sensitivity.csv").exists() {
+                text.push_str(&format!("Sensitivity in {}:\n\n", d.display()));
+                text.push_str(&super::sweep::sensitivity_markdown(d)?);
+            }
+        }
+        return write_out(args, &text);
+    }
     let folders = args
         .dirs
         .iter()
@@ -30,9 +54,28 @@ pub fn report(args: &ReportArgs) -> Result<()> {
         ..ReportOptions::default()
     };
     let text = render(&folders, &opts);
+    write_out(args, &text)
+}
+
+fn write_out(args: &ReportArgs, text: &str) -> Result<()> {
     match &args.out {
         Some(p) => std::fs::write(p, text).with_context(|| format!("writing {}", p.display()))?,
         None => print!("{text}"),
     }
     Ok(())
+}
+
+/// The reading ranked first in a sweep folder's `readings.csv`.
+fn best_reading(dir: &std::path::Path) -> Result<String> {
+    let p = dir.join("readings.csv");
+    let mut rdr = csv::Reader::from_path(&p).with_context(|| format!("reading {}", p.display()))?;
+    let idx = rdr
+        .headers()?
+        .iter()
+        .position(|h| h == "reading")
+        .with_context(|| format!("{}: no `reading` column", p.display()))?;
+    match rdr.records().next() {
+        Some(r) => Ok(r?.get(idx).unwrap_or_default().to_string()),
+        None => anyhow::bail!("{}: no readings", p.display()),
+    }
 }

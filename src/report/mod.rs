@@ -9,12 +9,14 @@
 //! * [`load`]: reading a folder;
 //! * [`format`]: 4-significant-digit numbers and ranks with ties;
 //! * [`markdown`]: the per-folder tables and the cross-tables;
+//! * [`sweep`]: the tables of a `nepso sweep` folder (`--sweep`);
 //! * [`cli`]: the subcommand's arguments.
 
 pub mod cli;
 pub mod format;
 pub mod load;
 pub mod markdown;
+pub mod sweep;
 
 pub use load::{load_folder, FolderResult, MethodRow};
 pub use markdown::{render, ReportOptions};
