@@ -55,6 +55,16 @@ fn describe(loaded: &LoadedScenario) -> String {
 pub fn check(args: &CheckArgs) -> Result<()> {
     let mut bad = 0;
     for p in &args.scenarios {
+        if is_sweep(p) {
+            match check_sweep(p) {
+                Ok(d) => println!("ok   {}  {d}", p.display()),
+                Err(e) => {
+                    bad += 1;
+                    println!("FAIL {e}");
+                }
+            }
+            continue;
+        }
         match LoadedScenario::load(p).and_then(|l| {
             let d = describe(&l);
             Experiment::build(l).map(|_| d)
@@ -70,6 +80,36 @@ pub fn check(args: &CheckArgs) -> Result<()> {
         anyhow::bail!("{bad} of {} scenario(s) invalid", args.scenarios.len());
     }
     Ok(())
+}
+
+/// Whether a file has a top-level `[sweep]` table.
+fn is_sweep(p: &Path) -> bool {
+    std::fs::read_to_string(p)
+        .ok()
+        .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
+        .is_some_and(|t| t.contains_key("sweep"))
+}
+
+/// Expand a sweep and build every reading on every base.
+fn check_sweep(p: &Path) -> Result<String, crate::experiment::ScenarioError> {
+    let sweep = crate::experiment::sweep::Sweep::load(p)?;
+    let readings = sweep.readings()?;
+    for r in &readings {
+        for b in 0..sweep.bases.len() {
+            Experiment::build(sweep.instantiate(r, b)?)?;
+        }
+    }
+    Ok(format!(
+        "sweep: {} readings x {} base(s) [{}]",
+        readings.len(),
+        sweep.bases.len(),
+        sweep
+            .bases
+            .iter()
+            .map(|b| b.label.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
 }
 
 /// Run `nepso scenarios`.
