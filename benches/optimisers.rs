@@ -32,16 +32,30 @@ fn thread_cpu_seconds() -> f64 {
 }
 
 /// One run: (total CPU seconds, of which in `evaluate_batch`, best value).
-fn timed_run(solver: &dyn Solver, problem: &dyn Problem, seed: u64) -> (f64, f64, f64) {
+/// With `split` the evaluations are timed apart; that costs two
+/// `clock_gettime` syscalls per ask, which is visible for a solver that asks
+/// once per particle (asynchronous), so whole-run ratios use `split = false`
+/// (the second value is then 0).
+fn timed_run(
+    solver: &dyn Solver,
+    problem: &dyn Problem,
+    seed: u64,
+    split: bool,
+) -> (f64, f64, f64) {
     let start = thread_cpu_seconds();
     let mut eval = 0.0;
     let mut rng = run_rng(7, "bench", seed);
     let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
     while !solver.is_done(&state) {
         let xs = solver.ask(&mut state, &mut rng);
-        let t = thread_cpu_seconds();
-        let evals = problem.evaluate_batch(&xs);
-        eval += thread_cpu_seconds() - t;
+        let evals = if split {
+            let t = thread_cpu_seconds();
+            let e = problem.evaluate_batch(&xs);
+            eval += thread_cpu_seconds() - t;
+            e
+        } else {
+            problem.evaluate_batch(&xs)
+        };
         solver.tell(&mut state, evals, &mut rng);
     }
     let best = state.progress.best.map_or(0.0, |b| b.evaluation.value);
@@ -93,20 +107,26 @@ fn main() {
 
     let mut total: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     let mut own: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
+    // Whole-run times without the per-ask clock (for the asynchronous ratio).
+    let mut whole: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     let mut sink = 0.0;
     for round in 0..=rounds {
         for (j, (_, solver)) in methods.iter().enumerate() {
-            let (mut t, mut e) = (0.0, 0.0);
+            let (mut t, mut e, mut w) = (0.0, 0.0, 0.0);
             for r in 0..batch {
-                let (tt, te, best) = timed_run(solver.as_ref(), problem.as_ref(), r);
+                let (tt, te, best) = timed_run(solver.as_ref(), problem.as_ref(), r, true);
                 t += tt;
                 e += te;
+                sink += best;
+                let (tw, _, best) = timed_run(solver.as_ref(), problem.as_ref(), r, false);
+                w += tw;
                 sink += best;
             }
             // Round 0 warms caches and the allocator; it is not recorded.
             if round > 0 {
                 total[j].push(t * 1e6 / batch as f64);
                 own[j].push((t - e) * 1e6 / batch as f64);
+                whole[j].push(w * 1e6 / batch as f64);
             }
         }
     }
@@ -137,10 +157,10 @@ fn main() {
         med[7].0 / c,
         med[7].1 / co
     );
+    let (wa, ws) = (median(&mut whole[8]), median(&mut whole[4]));
     println!(
-        "  ratio NEPSO asynchronous / synchronous:                  {:.2} per run, {:.2} without evaluations  (target <= 1.2)",
-        med[8].0 / med[4].0,
-        med[8].1 / med[4].1
+        "  ratio NEPSO asynchronous / synchronous:                  {:.2} per run ({wa:.1} / {ws:.1} us, timed whole, no per-ask clock)  (target <= 1.2)",
+        wa / ws
     );
     sweep_throughput();
 }

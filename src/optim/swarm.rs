@@ -501,24 +501,30 @@ impl SwarmSolver {
             }
             s.sweep = Some(sweep);
         }
-        let sweep = s.sweep.clone().unwrap_or_default();
-        let mut own_ebest = None;
+        let eq18_active = s.sweep.as_ref().is_some_and(|p| p.eq18_active);
+        // This particle's e_best: its own (per particle), or the sweep's,
+        // copied into a buffer (no allocation per particle).
+        let mut has_ebest = false;
         if let (Rule::Nepso { k, .. }, true, EBest::PerParticle) =
-            (self.rule, sweep.eq18_active, self.options.e_best)
+            (self.rule, eq18_active, self.options.e_best)
         {
             // A fresh e_best from the repository as it is now.
             let o = &self.options;
             let repo = s.repository.as_ref().expect("nepso has a repository");
             repo.kernel_coefficients(o.bandwidth, o.bandwidth_h, &mut scratch.q);
             repo.prepare(&scratch.q, &mut scratch.base);
-            if self.draw_ebest(s, k, &mut scratch, rng) {
-                own_ebest = Some(scratch.ebest.clone());
-            }
+            has_ebest = self.draw_ebest(s, k, &mut scratch, rng);
+        } else if let Some(e) = s.sweep.as_ref().and_then(|p| p.ebest.as_ref()) {
+            scratch.ebest.clear();
+            scratch.ebest.extend_from_slice(e);
+            has_ebest = true;
         }
-        let ebest = own_ebest.as_deref().or(sweep.ebest.as_deref());
+        let ebest_buf = std::mem::take(&mut scratch.ebest);
+        let ebest = has_ebest.then_some(ebest_buf.as_slice());
         let mut social = std::mem::take(&mut scratch.social);
-        self.move_particle(s, i, sweep.eq18_active, ebest, &mut social, rng);
+        self.move_particle(s, i, eq18_active, ebest, &mut social, rng);
         scratch.social = social;
+        scratch.ebest = ebest_buf;
         s.scratch = scratch;
     }
 
@@ -677,15 +683,20 @@ impl Solver for SwarmSolver {
                 );
                 let i = s.cursor;
                 Self::absorb_one(s, i, evaluations[0].value);
-                let x = s.position(i).to_vec();
+                let sweep_done = i + 1 == s.n;
+                update_progress_partial(
+                    progress,
+                    s.direction,
+                    s.position(i),
+                    evaluations,
+                    sweep_done,
+                );
                 s.cursor += 1;
-                let sweep_done = s.cursor == s.n;
                 if sweep_done {
                     s.cursor = 0;
                     s.asked += 1;
                     s.sweep = None;
                 }
-                update_progress_partial(progress, s.direction, &x, evaluations, sweep_done);
             }
         }
     }
