@@ -6,6 +6,11 @@ use super::model::ModelConfig;
 use crate::cpg::{CpgConfig, Tau1Range};
 use serde::{Deserialize, Serialize};
 
+/// The longest episode, in steps (`sim.t_pre / sim.dt`): 1000 s at the
+/// default 1 ms step. An evaluation's recorded trajectory holds a row per
+/// step (about 0.5 GB at this length), and one episode of it takes minutes.
+pub const MAX_EPISODE_STEPS: f64 = 1_000_000.0;
+
 /// Which ODE stepper advances the world.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -168,6 +173,17 @@ impl BipedConfig {
             return Err((
                 "sim.dt".into(),
                 format!("{} s is too coarse (<= 0.01)", s.dt),
+            ));
+        }
+        if s.t_pre / s.dt > MAX_EPISODE_STEPS {
+            return Err((
+                "sim.t_pre".into(),
+                format!(
+                    "t_pre / dt = {} / {} = {:.0} steps is above the maximum {MAX_EPISODE_STEPS}",
+                    s.t_pre,
+                    s.dt,
+                    s.t_pre / s.dt
+                ),
             ));
         }
         if s.stepper == Stepper::Quick && !(1..=8).contains(&s.quick_iterations) {

@@ -16,6 +16,7 @@
 //! `--no-timing`).
 
 pub mod job;
+pub mod limits;
 pub mod merge;
 pub mod outputs;
 pub mod progress;

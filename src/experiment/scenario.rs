@@ -314,7 +314,7 @@ impl LoadedScenario {
                 }
             }
         }
-        Ok(())
+        super::limits::check(self)
     }
 }
 

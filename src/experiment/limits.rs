@@ -1,0 +1,245 @@
+//! The upper limits of a scenario's size fields, and a check of the memory a
+//! run would need against the machine's.
+//!
+//! Each size field has a documented maximum (the constants below; the table
+//! is in `docs/running.md`). Within the maxima, sizes can still multiply into
+//! more memory than the machine has (a swarm of a million particles in a
+//! hundred thousand dimensions), so [`check`] also estimates the memory of
+//! the largest jobs running at once (one per core) and of the records that
+//! `curves.csv` is assembled from, and refuses a scenario that would need
+//! more than the machine's physical memory. Every error names the field to
+//! lower.
+
+use super::scenario::{LoadedScenario, ProblemKind, ScenarioError};
+use crate::optim::{Algorithm, MethodConfig};
+
+/// Maximum of `experiment.runs`.
+pub const MAX_RUNS: usize = 1_000_000;
+/// Maximum of `methods[i].swarm`.
+pub const MAX_SWARM: usize = 1_000_000;
+/// Maximum of `methods[i].generations`.
+pub const MAX_GENERATIONS: usize = 10_000_000;
+/// Maximum of `problem.dimension`.
+pub const MAX_DIMENSION: usize = 100_000;
+/// Maximum of NEPSO's sampling number `methods[i].k`.
+pub const MAX_K: usize = 100_000;
+/// Maximum of NEPSO's repository size `methods[i].m`.
+pub const MAX_M: usize = 10_000_000;
+/// Maximum of the biped's episode length in steps, `biped.sim.t_pre /
+/// biped.sim.dt` (checked by [`crate::biped::BipedConfig::validate`]).
+pub const MAX_EPISODE_STEPS: f64 = crate::biped::config::MAX_EPISODE_STEPS;
+
+/// Bytes held per `curves.csv` row while the outputs are assembled.
+const CURVE_ROW_BYTES: f64 = 80.0;
+
+/// Check every size field of `s` against its maximum, then the memory the
+/// run would need against the machine's.
+pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
+    let sc = &s.scenario;
+    let over = |v: usize, max: usize| {
+        format!("{v} is above the maximum {max} (see the limits in docs/running.md)")
+    };
+    if sc.experiment.runs > MAX_RUNS {
+        return Err(s.error("experiment", "runs", over(sc.experiment.runs, MAX_RUNS)));
+    }
+    let dim = match sc.problem.kind {
+        ProblemKind::Function => {
+            let d = sc.problem.dimension.unwrap_or(1);
+            if d > MAX_DIMENSION {
+                return Err(s.error("problem", "dimension", over(d, MAX_DIMENSION)));
+            }
+            d
+        }
+        ProblemKind::Biped => {
+            if let Some(b) = &sc.biped {
+                let steps = b.sim.t_pre / b.sim.dt;
+                if b.sim.dt > 0.0 && steps.is_finite() && steps > MAX_EPISODE_STEPS {
+                    return Err(s.error(
+                        "biped.sim",
+                        "t_pre",
+                        format!(
+                            "t_pre / dt = {} / {} = {steps:.0} steps is above the maximum \
+                             {MAX_EPISODE_STEPS} (see the limits in docs/running.md)",
+                            b.sim.t_pre, b.sim.dt
+                        ),
+                    ));
+                }
+            }
+            crate::cpg::params::DIM
+        }
+    };
+    for (i, m) in sc.methods.iter().enumerate() {
+        let table = format!("methods[{i}]");
+        if m.swarm > MAX_SWARM {
+            return Err(s.error(&table, "swarm", over(m.swarm, MAX_SWARM)));
+        }
+        if m.generations > MAX_GENERATIONS {
+            return Err(s.error(&table, "generations", over(m.generations, MAX_GENERATIONS)));
+        }
+        if let Some(k) = m.k.filter(|&k| k > MAX_K) {
+            return Err(s.error(&table, "k", over(k, MAX_K)));
+        }
+        if let Some(cap) = m.m.filter(|&c| c > MAX_M) {
+            return Err(s.error(&table, "m", over(cap, MAX_M)));
+        }
+    }
+    let Some(have) = machine_memory() else {
+        return Ok(());
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
+    let runs = sc.experiment.runs as f64;
+    // The largest job, times the jobs that run at once (one per core).
+    let mut worst: Option<(usize, f64, &'static str)> = None;
+    let mut records = 0.0;
+    for (i, m) in sc.methods.iter().enumerate() {
+        let asks = sc.interpretation.total_asks(m.generations) as f64;
+        records += runs * asks * CURVE_ROW_BYTES;
+        let (bytes, field) = job_bytes(m, dim, asks);
+        if worst.is_none_or(|w| bytes > w.1) {
+            worst = Some((i, bytes, field));
+        }
+    }
+    let jobs_at_once = cores.min(runs * sc.methods.len() as f64);
+    if let Some((i, bytes, field)) = worst {
+        let need = bytes * jobs_at_once + records;
+        if need > have {
+            let (table, key) = if records > bytes * jobs_at_once {
+                ("experiment".to_string(), "runs")
+            } else if field == "dimension" {
+                ("problem".to_string(), "dimension")
+            } else {
+                (format!("methods[{i}]"), field)
+            };
+            return Err(s.error(
+                &table,
+                key,
+                format!(
+                    "the run would need about {} of memory ({} job(s) at once of about {} each, \
+                     and {} of curve records for {} runs), more than this machine's {}; lower it",
+                    gib(need),
+                    jobs_at_once,
+                    gib(bytes),
+                    gib(records),
+                    sc.experiment.runs,
+                    gib(have)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The bytes one job of `m` holds in `dim` dimensions over `asks`
+/// generations, and the field that contributes most (`swarm`, `m`,
+/// `dimension` or `generations`).
+pub fn job_bytes(m: &MethodConfig, dim: usize, asks: f64) -> (f64, &'static str) {
+    let (n, d) = (m.swarm as f64, dim as f64);
+    let curve = asks * CURVE_ROW_BYTES;
+    // Positions, velocities, personal bests, neighbourhood bests and the
+    // batch handed to the problem: about five swarm-sized matrices.
+    let swarm = 8.0 * 5.0 * n * d;
+    let mut parts = vec![(swarm, "swarm"), (curve, "generations")];
+    match m.algorithm {
+        Algorithm::Nepso => {
+            let k = m.k.unwrap_or(0) as f64;
+            let cap = m.m.unwrap_or(0) as f64;
+            parts.push((8.0 * (cap * (d + 1.0) + k * d), "m"));
+        }
+        // The covariance, its eigenvectors, the update and a scratch copy.
+        Algorithm::Cmaes => parts.push((8.0 * 4.0 * d * d, "dimension")),
+        _ => {}
+    }
+    let total = parts.iter().map(|p| p.0).sum();
+    let field = parts
+        .iter()
+        .fold((0.0, "swarm"), |a, p| if p.0 > a.0 { *p } else { a })
+        .1;
+    (total, field)
+}
+
+/// The machine's physical memory in bytes (`MemTotal` of /proc/meminfo),
+/// if it can be read.
+pub fn machine_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+fn gib(bytes: f64) -> String {
+    format!("{:.1} GiB", bytes / (1u64 << 30) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const TEXT: &str = "[experiment]\nname = \"x\"\nseed = 1\nruns = 2\n\n[problem]\nkind = \"function\"\nfunction = \"sphere\"\ndimension = 3\n\n[[methods]]\nname = \"a\"\nalgorithm = \"nepso\"\nswarm = 4\ngenerations = 5\nk = 2\nm = 10\n";
+
+    fn err(edit: (&str, &str)) -> ScenarioError {
+        LoadedScenario::from_text(Path::new("s.toml"), TEXT.replace(edit.0, edit.1)).unwrap_err()
+    }
+
+    #[test]
+    fn each_size_field_has_a_maximum() {
+        assert!(LoadedScenario::from_text(Path::new("s.toml"), TEXT.into()).is_ok());
+        for (from, to, field) in [
+            ("runs = 2", "runs = 1000001", "experiment.runs"),
+            ("dimension = 3", "dimension = 100000000", "problem.dimension"),
+            ("swarm = 4", "swarm = 10000000000", "methods[0].swarm"),
+            ("generations = 5", "generations = 10000001", "methods[0].generations"),
+            ("k = 2", "k = 100001", "methods[0].k"),
+            ("m = 10", "m = 10000001", "methods[0].m"),
+        ] {
+            let e = err((from, to));
+            assert_eq!(e.field, field, "{e}");
+            // scenario.rs checks `runs` itself, with the same maximum.
+            let said = if field == "experiment.runs" {
+                "at most 1000000"
+            } else {
+                "above the maximum"
+            };
+            assert!(e.message.contains(said), "{e}");
+            assert!(e.line.is_some(), "{e}");
+        }
+    }
+
+    #[test]
+    fn sizes_within_the_maxima_can_still_need_too_much_memory() {
+        let Some(have) = machine_memory() else {
+            return;
+        };
+        assert!(have < 4e12, "this test assumes less than 4 TB of memory");
+        // 1e6 particles x 1e5 dimensions x 40 bytes = 4 TB.
+        let e2 = LoadedScenario::from_text(
+            Path::new("s.toml"),
+            TEXT.replace("dimension = 3", "dimension = 100000")
+                .replace("swarm = 4", "swarm = 1000000"),
+        )
+        .unwrap_err();
+        assert_eq!(e2.field, "methods[0].swarm", "{e2}");
+        assert!(e2.message.contains("of memory"), "{e2}");
+        // CMA-ES: the covariance is dimension^2.
+        let cma = TEXT
+            .replace("algorithm = \"nepso\"", "algorithm = \"cmaes\"")
+            .replace("k = 2\nm = 10\n", "")
+            .replace("dimension = 3", "dimension = 100000");
+        let e = LoadedScenario::from_text(Path::new("s.toml"), cma).unwrap_err();
+        assert_eq!(e.field, "problem.dimension", "{e}");
+        // Many runs of many generations: the curve records.
+        let long = TEXT
+            .replace("runs = 2", "runs = 1000000")
+            .replace("generations = 5", "generations = 10000000");
+        let e = LoadedScenario::from_text(Path::new("s.toml"), long).unwrap_err();
+        assert_eq!(e.field, "experiment.runs", "{e}");
+    }
+
+    #[test]
+    fn long_episodes_are_refused() {
+        let text = "[experiment]\nname = \"x\"\nseed = 1\nruns = 1\n\n[problem]\nkind = \"biped\"\n\n[biped.sim]\nt_pre = 1e9\n\n[[methods]]\nname = \"a\"\nalgorithm = \"random\"\nswarm = 4\ngenerations = 5\n";
+        let e = LoadedScenario::from_text(Path::new("b.toml"), text.into()).unwrap_err();
+        assert_eq!(e.field, "biped.sim.t_pre", "{e}");
+        assert!(e.message.contains("steps"), "{e}");
+    }
+}
