@@ -4,6 +4,7 @@
 //! Every reading of the paper made here is in
 //! `docs/interpretations/biped.md`.
 
+pub mod animate;
 pub mod config;
 pub mod episode;
 pub mod fitness;

@@ -186,9 +186,17 @@ mod tests {
         assert!(LoadedScenario::from_text(Path::new("s.toml"), TEXT.into()).is_ok());
         for (from, to, field) in [
             ("runs = 2", "runs = 1000001", "experiment.runs"),
-            ("dimension = 3", "dimension = 100000000", "problem.dimension"),
+            (
+                "dimension = 3",
+                "dimension = 100000000",
+                "problem.dimension",
+            ),
             ("swarm = 4", "swarm = 10000000000", "methods[0].swarm"),
-            ("generations = 5", "generations = 10000001", "methods[0].generations"),
+            (
+                "generations = 5",
+                "generations = 10000001",
+                "methods[0].generations",
+            ),
             ("k = 2", "k = 100001", "methods[0].k"),
             ("m = 10", "m = 10000001", "methods[0].m"),
         ] {
