@@ -1,0 +1,54 @@
+//! `nepso merge --no-timing` of timed slices writes the summary.csv of a whole
+//! `--no-timing` run, byte for byte; without the flag the merge reports the
+//! slices' wall-clock times (so the comparison can fail). The scenario is
+//! tests/golden/small.toml with its `timing = false` line removed, so timing
+//! is on unless a command turns it off.
+
+use std::path::Path;
+use std::process::Command;
+
+fn ok(args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_nepso"))
+        .args(args)
+        .output()
+        .expect("the nepso binary runs");
+    assert!(
+        o.status.success(),
+        "nepso {args:?} failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn merge_no_timing_equals_a_whole_no_timing_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/small.toml"),
+    )
+    .unwrap();
+    assert!(text.contains("timing = false\n"));
+    let scen = tmp.path().join("timed.toml");
+    std::fs::write(&scen, text.replace("timing = false\n", "")).unwrap();
+    let p = |name: &str| tmp.path().join(name).to_str().unwrap().to_string();
+    let s = p("timed.toml");
+    ok(&["run", &s, "--out", &p("whole"), "--quiet", "--no-timing"]);
+    // The slices run with timing on: their records hold wall-clock times.
+    ok(&["run", &s, "--out", &p("a"), "--shard", "0/2", "--quiet"]);
+    ok(&["run", &s, "--out", &p("b"), "--shard", "1/2", "--quiet"]);
+    ok(&[
+        "merge",
+        &p("merged"),
+        &p("a"),
+        &p("b"),
+        "--no-timing",
+        "--quiet",
+    ]);
+    let read = |dir: &str, f: &str| std::fs::read(tmp.path().join(dir).join(f)).unwrap();
+    for f in ["summary.csv", "curves.csv"] {
+        assert!(read("merged", f) == read("whole", f), "{f} differs");
+    }
+    // Without --no-timing the merge fills mean_time_us, as a timed whole run does.
+    ok(&["merge", &p("timed"), &p("a"), &p("b"), "--quiet"]);
+    assert!(read("timed", "summary.csv") != read("whole", "summary.csv"));
+    assert_eq!(read("timed", "curves.csv"), read("whole", "curves.csv"));
+}
