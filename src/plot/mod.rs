@@ -29,8 +29,9 @@ pub fn wants_log(series: &[Series]) -> bool {
     lo.is_finite() && hi / lo > 100.0
 }
 
-/// Write `<stem>.svg` and `<stem>.png`. `rising` (maximisation) puts the
-/// legend at the bottom right, away from the curves.
+/// Write `<stem>.svg` and `<stem>.png`. The legend goes where it covers the
+/// fewest points of the curves ([`legend_position`]); `rising`
+/// (maximisation) prefers the lower right on a tie, else the upper right.
 pub fn convergence(
     stem: &Path,
     title: &str,
@@ -129,15 +130,27 @@ where
                         PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
                     });
             }
+            // The curves in pixels of the plotting area, for the legend.
+            let base = chart.plotting_area().get_base_pixel();
+            let curves: Vec<Vec<(i32, i32)>> = series
+                .iter()
+                .map(|(_, pts)| {
+                    pts.iter()
+                        .filter(|(_, y)| y.is_finite())
+                        .map(|&(x, y)| {
+                            let (px, py) = chart.backend_coord(&(x, $map(y)));
+                            (px - base.0, py - base.1)
+                        })
+                        .collect()
+                })
+                .collect();
+            let area = chart.plotting_area().dim_in_pixel();
+            let position = legend_position(&curves, area, legend_size(series)?, rising);
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
-                .position(if rising {
-                    SeriesLabelPosition::LowerRight
-                } else {
-                    SeriesLabelPosition::UpperRight
-                })
+                .position(position)
                 .draw()
                 .map_err(err)?;
         }};
@@ -162,6 +175,98 @@ where
         body!(chart, |y: f64| y);
     }
     Ok(())
+}
+
+/// The size in pixels of the legend box plotters draws for `series` (its
+/// default font, a 30 px marker column and 10 px margins).
+fn legend_size(series: &[Series]) -> Result<(i32, i32)> {
+    let font: TextStyle = ("sans-serif", 12).into_font().into();
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &font);
+    for (name, _) in series {
+        text.push_line(name.as_str());
+    }
+    let (w, h) = text
+        .estimate_dimension()
+        .map_err(|e| anyhow!("measuring the legend: {e:?}"))?;
+    Ok((w + 30 + 20, h + 20))
+}
+
+/// Where the legend goes: of the eight places along the border of the
+/// plotting area (`area`, pixels), the one whose box (`legend`, pixels, laid
+/// out as plotters does, 5 px from the border) covers the fewest points of
+/// the curves, sampled every few pixels along each segment. Ties go to the
+/// upper right (the lower right when `rising`), then the other corners.
+pub fn legend_position(
+    curves: &[Vec<(i32, i32)>],
+    area: (u32, u32),
+    legend: (i32, i32),
+    rising: bool,
+) -> SeriesLabelPosition {
+    use SeriesLabelPosition::*;
+    let order = || {
+        [
+            if rising { LowerRight } else { UpperRight },
+            if rising { UpperRight } else { LowerRight },
+            UpperLeft,
+            LowerLeft,
+            UpperMiddle,
+            LowerMiddle,
+            MiddleRight,
+            MiddleLeft,
+        ]
+    };
+    let (aw, ah) = (area.0 as i32, area.1 as i32);
+    let (w, h) = legend;
+    let place = |p: &SeriesLabelPosition| -> (i32, i32) {
+        let x = match p {
+            UpperLeft | MiddleLeft | LowerLeft => 5,
+            UpperMiddle | MiddleMiddle | LowerMiddle => (aw - w) / 2,
+            _ => aw - w - 5,
+        };
+        let y = match p {
+            UpperLeft | UpperMiddle | UpperRight => 5,
+            MiddleLeft | MiddleMiddle | MiddleRight => (ah - h) / 2,
+            _ => ah - h - 5,
+        };
+        (x, y)
+    };
+    // Points every ~2 px along every segment.
+    let mut samples = Vec::new();
+    for c in curves {
+        for pair in c.windows(2) {
+            let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
+            let n = ((x1 - x0).abs().max((y1 - y0).abs()) / 2).clamp(1, 4000);
+            for k in 0..=n {
+                let t = f64::from(k) / f64::from(n);
+                samples.push((
+                    f64::from(x0) + t * f64::from(x1 - x0),
+                    f64::from(y0) + t * f64::from(y1 - y0),
+                ));
+            }
+        }
+        if let [only] = c[..] {
+            samples.push((f64::from(only.0), f64::from(only.1)));
+        }
+    }
+    // A line is drawn 2 px wide: a point this close to the box touches it.
+    let pad = 3.0;
+    let covered = |p: &SeriesLabelPosition| {
+        let (x, y) = place(p);
+        let (x0, y0) = (f64::from(x) - pad, f64::from(y) - pad);
+        let (x1, y1) = (f64::from(x + w) + pad, f64::from(y + h) + pad);
+        samples
+            .iter()
+            .filter(|(sx, sy)| (x0..=x1).contains(sx) && (y0..=y1).contains(sy))
+            .count()
+    };
+    let mut best = (usize::MAX, 0);
+    for (i, p) in order().iter().enumerate() {
+        let n = covered(p);
+        if n < best.0 {
+            best = (n, i);
+        }
+    }
+    order().into_iter().nth(best.1).unwrap_or(UpperRight)
 }
 
 /// A short tick label: at most 4 significant digits, trailing zeros dropped,
@@ -220,6 +325,32 @@ mod tests {
         assert!(wants_log(&s(vec![100.0, 0.0, 0.5])));
         assert!(!wants_log(&s(vec![3.0, 4.0, 5.0])));
         assert!(!wants_log(&s(vec![100.0, -1.0, 0.01])));
+    }
+
+    #[test]
+    fn the_legend_goes_where_no_curve_is() {
+        let area = (800, 400);
+        let legend = (200, 120);
+        let name = |p: SeriesLabelPosition| format!("{p:?}");
+        // A curve along the top edge, falling at the right (as Rosenbrock's
+        // and Sphere's slow methods do): the upper corners are taken.
+        let top: Vec<(i32, i32)> = (0..=40).map(|i| (i * 20, 10 + i)).collect();
+        let fall: Vec<(i32, i32)> = (0..=40).map(|i| (i * 20, 10 + i * i / 5)).collect();
+        let p = legend_position(&[top.clone(), fall], area, legend, false);
+        assert_eq!(name(p), "LowerLeft");
+        // Nothing in the way: the preferred corner.
+        let p = legend_position(&[vec![(400, 200)]], area, legend, false);
+        assert_eq!(name(p), "UpperRight");
+        let p = legend_position(&[vec![(400, 200)]], area, legend, true);
+        assert_eq!(name(p), "LowerRight");
+        // A rising curve in the lower right pushes a maximisation legend up.
+        let rise: Vec<(i32, i32)> = (0..=40).map(|i| (i * 20, 390 - i * 9)).collect();
+        let p = legend_position(&[rise], area, legend, true);
+        assert_eq!(name(p), "LowerRight");
+        let low: Vec<(i32, i32)> = (0..=40).map(|i| (i * 20, 380)).collect();
+        let p = legend_position(&[low, top], area, legend, true);
+        let p = name(p);
+        assert!(p.starts_with("Middle"), "{p}");
     }
 
     #[test]
