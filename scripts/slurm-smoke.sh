@@ -6,10 +6,12 @@
 #    configuration is scripts/slurm/slurm.conf.in, filled in with
 #    `hostname -s`, the CPU count and a scratch folder. Nothing outside the
 #    scratch folder is touched (own munge key and socket, own ports).
-# 3. Submits scripts/slurm/search.sbatch on the quick CPG search as 3 shards,
-#    kills one array task with SIGKILL once it has checkpoints, requeues it
-#    (`scontrol requeue`; it resumes: the sbatch file passes --resume), and
-#    submits scripts/slurm/merge.sbatch after the array (afterok).
+# 3. Submits scripts/slurm/search.sbatch on the quick CPG search as 3 shards
+#    and scripts/slurm/merge.sbatch after the array (afterok), SIGKILLs the
+#    processes of array task 1 once it has a checkpoint, then runs the
+#    doc's three recovery commands: requeue the task (it resumes: the
+#    sbatch file passes --resume), start it now, re-arm the merge's
+#    dependency (the failure broke it).
 # 4. Compares every merged CSV byte for byte with a single-machine
 #    `nepso run --no-timing` of the same scenario.
 # 5. Stops every daemon it started, by the pid in its pid file, on success
