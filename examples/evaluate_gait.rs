@@ -1,7 +1,8 @@
 //! Stand-in for `nepso evaluate` / `nepso render` while the binary's
 //! command table is on another branch: same arguments.
 use clap::{Parser, Subcommand};
-use nepso::cli::evaluate::{evaluate, render, EvaluateArgs, RenderArgs};
+use nepso::cli::evaluate::{evaluate, EvaluateArgs};
+use nepso::cli::render::{render, RenderArgs};
 
 #[derive(Parser)]
 struct Cli {

@@ -32,7 +32,7 @@ enum Command {
     /// Evaluate one CPG parameter vector on the biped.
     Evaluate(cli::evaluate::EvaluateArgs),
     /// Draw a trajectory written by `nepso evaluate`.
-    Render(cli::evaluate::RenderArgs),
+    Render(cli::render::RenderArgs),
     /// Markdown tables (ranks, flags, cross-table) from results folders.
     Report(nepso::report::cli::ReportArgs),
 }
@@ -47,7 +47,7 @@ fn main() {
         Command::Scenarios(a) => cli::inspect::scenarios(a),
         Command::Check(a) => cli::inspect::check(a),
         Command::Evaluate(a) => cli::evaluate::evaluate(a),
-        Command::Render(a) => cli::evaluate::render(a),
+        Command::Render(a) => cli::render::render(a),
         Command::Report(a) => nepso::report::cli::report(a),
     };
     if let Err(e) = result {

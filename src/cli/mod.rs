@@ -4,5 +4,6 @@
 pub mod evaluate;
 pub mod inspect;
 pub mod merge;
+pub mod render;
 pub mod reproduce;
 pub mod run;
