@@ -1,4 +1,5 @@
-//! `nepso merge --no-timing` of timed slices writes the summary.csv of a whole
+//! `nepso merge --no-timing` of timed slices, and `nepso merge` of slices run
+//! with `--no-timing`, write the summary.csv of a whole
 //! `--no-timing` run, byte for byte; without the flag the merge reports the
 //! slices' wall-clock times (so the comparison can fail). The scenario is
 //! tests/golden/small.toml with its `timing = false` line removed, so timing
@@ -51,4 +52,31 @@ fn merge_no_timing_equals_a_whole_no_timing_run() {
     ok(&["merge", &p("timed"), &p("a"), &p("b"), "--quiet"]);
     assert!(read("timed", "summary.csv") != read("whole", "summary.csv"));
     assert_eq!(read("timed", "curves.csv"), read("whole", "curves.csv"));
+    // Slices run with --no-timing merge untimed without the flag, too.
+    ok(&[
+        "run",
+        &s,
+        "--out",
+        &p("c"),
+        "--shard",
+        "0/2",
+        "--quiet",
+        "--no-timing",
+    ]);
+    ok(&["run", &s, "--out", &p("d"), "--shard", "1/2", "--quiet"]);
+    ok(&["merge", &p("cd"), &p("c"), &p("d"), "--quiet"]);
+    assert!(read("cd", "summary.csv") == read("whole", "summary.csv"));
+    // A later timed run of a slice makes it timed again.
+    ok(&[
+        "run",
+        &s,
+        "--out",
+        &p("c"),
+        "--shard",
+        "0/2",
+        "--quiet",
+        "--resume",
+    ]);
+    ok(&["merge", &p("cd2"), &p("c"), &p("d"), "--quiet"]);
+    assert!(read("cd2", "summary.csv") != read("whole", "summary.csv"));
 }

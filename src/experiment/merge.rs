@@ -9,7 +9,9 @@ use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
 /// Merge the slices in `dirs` into `out`; every (method, run) job must be in
-/// one of them, all of the same scenario (same content hash).
+/// one of them, all of the same scenario (same content hash). `mean_time_us`
+/// is left empty unless `timing`, the scenario's `timing` and every slice
+/// (none was run with `--no-timing`) allow it.
 pub fn merge(out: &Path, dirs: &[PathBuf], timing: bool) -> Result<Summary> {
     if dirs.is_empty() {
         bail!("nothing to merge: give at least one slice folder");
@@ -66,6 +68,8 @@ pub fn merge(out: &Path, dirs: &[PathBuf], timing: bool) -> Result<Summary> {
         );
     }
     let records = outputs::load_records(&exp, &target)?;
-    let timing = timing && exp.scenario().experiment.timing;
+    // Slices run with --no-timing merge without times, as if --no-timing.
+    let timing =
+        timing && exp.scenario().experiment.timing && !slices.iter().any(OutDir::is_untimed);
     outputs::write_all(&exp, &records, &target.root, timing)
 }

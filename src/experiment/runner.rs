@@ -95,6 +95,7 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
         out.wipe()?;
     }
     out.prepare(&exp.loaded.text, &exp.hash)?;
+    out.set_timed(opts.timing)?;
     let jobs = opts.selection.apply(&exp.all_jobs());
     if !opts.resume {
         if let Some(j) = jobs

@@ -114,6 +114,34 @@ impl OutDir {
         self.root.join("scenario.toml")
     }
 
+    /// `untimed`: present while the folder's last `nepso run` had
+    /// `--no-timing`, so that `nepso merge` of such slices leaves
+    /// `mean_time_us` empty as well.
+    pub fn untimed_path(&self) -> PathBuf {
+        self.root.join("untimed")
+    }
+
+    /// Whether the folder's last run had `--no-timing`.
+    pub fn is_untimed(&self) -> bool {
+        self.untimed_path().exists()
+    }
+
+    /// Record whether the folder's run is timed (writes or removes
+    /// `untimed`).
+    pub fn set_timed(&self, timed: bool) -> Result<()> {
+        let p = self.untimed_path();
+        if timed {
+            match fs::remove_file(&p) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    Err(e).with_context(|| format!("removing {}", p.display()))
+                }
+                _ => Ok(()),
+            }
+        } else {
+            write_atomic(&p, b"this folder was run with --no-timing\n")
+        }
+    }
+
     /// The stored scenario hash, if any.
     pub fn stored_hash(&self) -> Result<Option<String>> {
         match fs::read_to_string(self.hash_path()) {
@@ -160,7 +188,7 @@ impl OutDir {
             "convergence.svg",
             "convergence.png",
         ];
-        let files = [self.hash_path(), self.scenario_path()]
+        let files = [self.hash_path(), self.scenario_path(), self.untimed_path()]
             .into_iter()
             .chain(outputs.iter().map(|f| self.root.join(f)));
         for f in files {
