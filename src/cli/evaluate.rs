@@ -1,7 +1,6 @@
-//! `nepso evaluate` (one parameter vector through one episode) and
-//! `nepso render` (a trajectory CSV into a gait picture).
+//! `nepso evaluate`: one parameter vector through one episode.
 
-use crate::biped::{render, BipedConfig, BipedProblem, Trajectory};
+use crate::biped::{animate, render, BipedConfig, BipedProblem, Trajectory};
 use crate::cpg::ParamSpace;
 use anyhow::Context;
 use std::path::{Path, PathBuf};
@@ -27,27 +26,13 @@ pub struct EvaluateArgs {
     /// Also draw the gait to `<PICTURE>.svg` and `<PICTURE>.png`.
     #[arg(long)]
     pub picture: Option<PathBuf>,
+    /// With `--picture`: also animate the gait into `<PICTURE>.gif`.
+    #[arg(long, requires = "picture")]
+    pub animate: bool,
     /// Evaluate parameters that lie outside their ranges (e.g. the paper's
     /// Table 12) instead of refusing them.
     #[arg(long)]
     pub unchecked: bool,
-}
-
-/// Arguments of `nepso render`.
-#[derive(Debug, clap::Args)]
-pub struct RenderArgs {
-    /// A trajectory CSV written by `nepso evaluate --trajectory`.
-    pub trajectory: PathBuf,
-    /// Output base name (default: the CSV's path without `.csv`, plus
-    /// `-gait`); `.svg` and `.png` are written.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Biped configuration TOML whose model (sole size) the picture uses.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Picture title.
-    #[arg(long)]
-    pub title: Option<String>,
 }
 
 /// Parse a biped configuration: a `[biped]` table or the bare fields.
@@ -224,38 +209,11 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
         );
         render::render_gait(&traj, &problem.config().model, p, &title)?;
         println!("picture      {}.svg / .png", p.display());
-    }
-    Ok(())
-}
-
-/// Run `nepso render`.
-pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
-    let f = std::fs::File::open(&args.trajectory)
-        .with_context(|| format!("opening {}", args.trajectory.display()))?;
-    let traj = Trajectory::read_csv(std::io::BufReader::new(f))?;
-    let cfg = match &args.config {
-        Some(p) => parse_config(&std::fs::read_to_string(p)?)?,
-        None => BipedConfig::default(),
-    };
-    let base = match &args.out {
-        Some(p) => p.clone(),
-        None => {
-            let stem = args
-                .trajectory
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("trajectory");
-            args.trajectory.with_file_name(format!("{stem}-gait"))
+        if args.animate {
+            let gif = p.with_extension("gif");
+            let a = animate::animate_gait(&traj, problem.config(), &gif, &title)?;
+            println!("animation    {} ({} frames)", gif.display(), a.frames);
         }
-    };
-    let title = args.title.clone().unwrap_or_else(|| {
-        args.trajectory
-            .file_name()
-            .and_then(|s| s.to_str())
-            .unwrap_or("gait")
-            .to_string()
-    });
-    render::render_gait(&traj, &cfg.model, &base, &title)?;
-    println!("wrote {}.svg and {}.png", base.display(), base.display());
+    }
     Ok(())
 }

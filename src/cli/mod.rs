@@ -4,6 +4,7 @@
 pub mod evaluate;
 pub mod inspect;
 pub mod merge;
+pub mod render;
 pub mod reproduce;
 pub mod run;
 pub mod sweep;
