@@ -1,5 +1,12 @@
 # The two commands of the README. Both install what is missing first.
-.PHONY: deps reproduce test lint bench
+.PHONY: deps reproduce test lint bench pytest python bench-python bbob-quick bbob
+
+# The Python bindings (python/) are tested in this venv; the extension is
+# built by maturin into cargo's own target dir, so the library is compiled
+# once for both.
+VENV := .venv-test
+PY := $(VENV)/bin/python
+export CARGO_TARGET_DIR := $(CURDIR)/target
 
 deps:
 	@bash scripts/deps.sh
@@ -13,6 +20,27 @@ test: deps
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo test --workspace
+	cargo fmt --manifest-path python/Cargo.toml -- --check
+	cargo clippy --manifest-path python/Cargo.toml -- -D warnings
+	NEPSO_BIN=target/debug/nepso $(MAKE) --no-print-directory pytest
+
+# The venv: maturin, numpy, pytest from PyPI.
+$(VENV)/.ready: python/pyproject.toml
+	python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q "maturin>=1.5,<2" numpy pytest
+	touch $@
+
+# Build the extension (release) and install it into the venv.
+python: $(VENV)/.ready
+	rm -f target/wheels/nepso-*.whl
+	$(VENV)/bin/maturin build --release --quiet -m python/Cargo.toml -o target/wheels -i $(PY)
+	$(PY) -m pip install -q --force-reinstall --no-deps target/wheels/nepso-*.whl
+
+# The Python tests (the CLI-equality tests run the nepso binary NEPSO_BIN,
+# default target/release/nepso).
+pytest: python
+	$(PY) -m pytest -q -m "not slow" python/tests
 
 # Benchmarks that print ratios (Rust/C, NEPSO/PSO, 2 workers/1 worker).
 bench: deps

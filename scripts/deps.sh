@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Install the Debian packages the build needs, only those that are missing.
 # ODE (libode-dev, double precision) is bound by ode-sys through pkg-config;
-# bindgen needs libclang; the PNG figures need fontconfig and a font.
+# bindgen needs libclang; the PNG figures need fontconfig and a font; the
+# Python bindings' tests need python3 with venv (pip, maturin, numpy and
+# pytest then come from PyPI into .venv-test/).
 set -euo pipefail
-pkgs=(libode-dev libclang-dev pkg-config libfontconfig1-dev fonts-dejavu-core)
+pkgs=(libode-dev libclang-dev pkg-config libfontconfig1-dev fonts-dejavu-core python3 python3-venv)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -7,6 +7,7 @@
 //! * [`rules`]: the velocity rules, eqs. (13), (15)–(18), as pure functions;
 //! * [`nepso`]: the experience repository, kernel smoother (22), e_best (19–21);
 //! * [`cmaes`], [`random_search`]: baselines NOT from the paper;
+//! * [`session`]: one run as an object (ask/tell, errors instead of panics, bytes);
 //! * [`config`]: scenario-facing method parameters and interpretation options.
 //!
 //! Using it on your own problem:
@@ -38,6 +39,7 @@ pub mod nepso;
 pub mod problem;
 pub mod random_search;
 pub mod rules;
+pub mod session;
 pub mod solver;
 pub mod swarm;
 

@@ -1,0 +1,262 @@
+//! `nepso.Optimizer`: one run of one method, ask/tell, over
+//! `nepso::optim::session::Session`.
+
+use crate::convert;
+use nepso::optim::session::{Session, SessionError};
+use nepso::optim::{Algorithm, Bounds, Direction, MethodConfig, SwarmOptions};
+use nepso::seed::SearchRng;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyTuple};
+use rand::SeedableRng;
+
+fn session_err(e: SessionError) -> PyErr {
+    match e {
+        SessionError::Config(_) | SessionError::WrongCount { .. } | SessionError::Decode(_) => {
+            PyValueError::new_err(e.to_string())
+        }
+        SessionError::AskPending { .. } | SessionError::TellWithoutAsk | SessionError::Done => {
+            PyRuntimeError::new_err(e.to_string())
+        }
+    }
+}
+
+/// One run of one optimiser, driven by ask/tell (or `run`).
+///
+/// `method` is a scenario `algorithm` name: canonical, variant1, variant2,
+/// variant3, nepso, cmaes or random. `bounds` is a list of (low, high),
+/// one per dimension. `swarm` and `generations` are the scenario's; c1, c2,
+/// alpha, k, m and sigma0 are the method parameters its algorithm needs
+/// (Table 5: c1 = c2 = 1.7, alpha = 1.66, K = 10, M = 300); a parameter the
+/// algorithm does not use is an error. `interpretation` holds fields of a
+/// scenario's `[interpretation]` table. `seed` seeds the random stream
+/// (ChaCha8, `seed_from_u64`); `nepso.run_seed(s, name, r)` gives the seed
+/// that `nepso run` uses for run r of method `name`. The optimiser
+/// minimises unless `maximize=True`.
+#[pyclass(module = "nepso", name = "Optimizer")]
+pub struct Optimizer {
+    inner: Session,
+}
+
+fn rows_to_array<'py>(py: Python<'py>, xs: Vec<Vec<f64>>, d: usize) -> Bound<'py, PyArray2<f64>> {
+    let n = xs.len();
+    let flat: Vec<f64> = xs.into_iter().flatten().collect();
+    Array2::from_shape_vec((n, d), flat)
+        .expect("every position has the box's dimension")
+        .into_pyarray(py)
+}
+
+#[pymethods]
+impl Optimizer {
+    #[new]
+    #[pyo3(signature = (method, bounds, *, swarm, generations, seed, c1=None, c2=None, alpha=None, k=None, m=None, sigma0=None, interpretation=None, maximize=false, name=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        method: &str,
+        bounds: Vec<(f64, f64)>,
+        swarm: usize,
+        generations: usize,
+        seed: u64,
+        c1: Option<f64>,
+        c2: Option<f64>,
+        alpha: Option<f64>,
+        k: Option<usize>,
+        m: Option<usize>,
+        sigma0: Option<f64>,
+        interpretation: Option<&Bound<'_, PyAny>>,
+        maximize: bool,
+        name: Option<String>,
+    ) -> PyResult<Self> {
+        let algorithm: Algorithm =
+            convert::from_json("method", &serde_json::Value::from(method).to_string())?;
+        let options: SwarmOptions = match interpretation {
+            Some(d) if !d.is_none() => convert::from_python(py, "interpretation", d)?,
+            _ => SwarmOptions::default(),
+        };
+        let (lower, upper): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
+        let bounds =
+            Bounds::new(lower, upper).map_err(|e| PyValueError::new_err(format!("bounds: {e}")))?;
+        let mut config = MethodConfig::new(
+            name.as_deref().unwrap_or(method),
+            algorithm,
+            swarm,
+            generations,
+        );
+        config.c1 = c1;
+        config.c2 = c2;
+        config.alpha = alpha;
+        config.k = k;
+        config.m = m;
+        config.sigma0 = sigma0;
+        let direction = if maximize {
+            Direction::Maximize
+        } else {
+            Direction::Minimize
+        };
+        let rng = SearchRng::seed_from_u64(seed);
+        let inner = py
+            .allow_threads(|| Session::new(config, options, bounds, direction, rng))
+            .map_err(session_err)?;
+        Ok(Optimizer { inner })
+    }
+
+    /// The positions to evaluate next, one per row: an array of shape
+    /// (n, d). n is whatever the method asks for (the swarm size for the
+    /// synchronous swarm methods).
+    fn ask<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let inner = &mut self.inner;
+        let xs = py.allow_threads(|| inner.ask()).map_err(session_err)?;
+        Ok(rows_to_array(py, xs, self.inner.bounds().dim()))
+    }
+
+    /// Feed back one value per row of the last `ask`, in order. A value
+    /// that is not finite counts as the worst possible.
+    fn tell(&mut self, py: Python<'_>, values: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = convert::values(values)?;
+        let inner = &mut self.inner;
+        py.allow_threads(|| inner.tell(&v)).map_err(session_err)
+    }
+
+    /// Run to the end of the budget with `f`, and return (best_x, best_f).
+    /// With `vectorized=True` (the default), `f` gets the (n, d) array of an
+    /// ask and returns n values; otherwise it gets one 1-D row at a time and
+    /// returns a float.
+    #[pyo3(signature = (f, vectorized=true))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        f: &Bound<'py, PyAny>,
+        vectorized: bool,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
+        if self.inner.pending().is_some() {
+            return Err(PyRuntimeError::new_err(
+                "run called with a pending ask: tell its values first",
+            ));
+        }
+        while !self.inner.is_done() {
+            let x = self.ask(py)?;
+            let values: Vec<f64> = if vectorized {
+                convert::values(&f.call1((x,))?)?
+            } else {
+                let mut out = Vec::with_capacity(x.len()?);
+                for row in x.try_iter()? {
+                    out.push(f.call1((row?,))?.extract::<f64>()?);
+                }
+                out
+            };
+            let inner = &mut self.inner;
+            py.allow_threads(|| inner.tell(&values))
+                .map_err(session_err)?;
+        }
+        let best_x = self
+            .best_x(py)?
+            .ok_or_else(|| PyRuntimeError::new_err("the run ended without an evaluation"))?;
+        let best_f = self.best_f().unwrap_or(f64::NAN);
+        Ok((best_x, best_f))
+    }
+
+    /// Whether the generation budget is used up.
+    #[getter]
+    fn done(&self) -> bool {
+        self.inner.is_done()
+    }
+
+    /// The best position so far (None before the first tell).
+    #[getter]
+    fn best_x<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        Ok(self
+            .inner
+            .best_position()
+            .map(|x| PyArray1::from_slice(py, x)))
+    }
+
+    /// The best value so far (None before the first tell).
+    #[getter]
+    fn best_f(&self) -> Option<f64> {
+        self.inner.best_value()
+    }
+
+    /// Generations completed (ask + tell pairs).
+    #[getter]
+    fn generation(&self) -> usize {
+        self.inner.generation()
+    }
+
+    /// Values told so far.
+    #[getter]
+    fn evaluations(&self) -> usize {
+        self.inner.evaluations()
+    }
+
+    /// Rows of the pending ask, or None.
+    #[getter]
+    fn pending(&self) -> Option<usize> {
+        self.inner.pending()
+    }
+
+    /// The number of dimensions.
+    #[getter]
+    fn dim(&self) -> usize {
+        self.inner.bounds().dim()
+    }
+
+    /// The method's label (the `name` argument, default the method).
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.method().name.clone()
+    }
+
+    /// The whole run (method, options, box, solver state, random stream,
+    /// pending ask) as bytes; `__setstate__` continues it exactly.
+    fn __getstate__<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+        PyBytes::new(py, &self.inner.to_bytes())
+    }
+
+    /// Replace this run by one saved with `__getstate__`.
+    fn __setstate__(&mut self, state: &[u8]) -> PyResult<()> {
+        self.inner = Session::from_bytes(state).map_err(session_err)?;
+        Ok(())
+    }
+
+    /// Pickle as `nepso._nepso._restore(bytes)`: `Optimizer.__new__` needs
+    /// arguments, so the default protocol could not rebuild it.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let restore = py.import("nepso._nepso")?.getattr("_restore")?;
+        let state = slf.borrow().__getstate__(py);
+        PyTuple::new(
+            py,
+            [restore.into_any(), PyTuple::new(py, [state])?.into_any()],
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Optimizer({:?}, dim={}, generation={}, evaluations={}, best_f={})",
+            self.inner.method().name,
+            self.inner.bounds().dim(),
+            self.inner.generation(),
+            self.inner.evaluations(),
+            self.inner
+                .best_value()
+                .map_or("None".to_string(), |v| format!("{v:?}"))
+        )
+    }
+}
+
+/// Rebuild an `Optimizer` from `Optimizer.__getstate__()` bytes (pickle).
+#[pyfunction]
+fn _restore(state: &[u8]) -> PyResult<Optimizer> {
+    Ok(Optimizer {
+        inner: Session::from_bytes(state).map_err(session_err)?,
+    })
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Optimizer>()?;
+    m.add_function(wrap_pyfunction!(_restore, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,355 @@
+//! One run of one method as a single object: the solver, its state and its
+//! random stream, driven by `ask`/`tell` with every misuse reported as an
+//! error instead of a panic, and saved to / restored from bytes.
+//!
+//! This is what a caller outside the experiment runner needs (the Python
+//! bindings in `python/`, or a Rust program with its own evaluation loop).
+//! It adds no algorithm: [`Session::ask`] and [`Session::tell`] are the
+//! [`Solver`]'s, so a session seeded like the runner seeds run `r` of a
+//! method (`SearchRng::seed_from_u64(nepso::seed::run_seed(seed, name, r))`)
+//! visits the same positions and reaches the same best values.
+//!
+//! ```
+//! use nepso::optim::session::Session;
+//! use nepso::optim::{Algorithm, Bounds, Direction, MethodConfig, SwarmOptions};
+//! use nepso::seed::run_rng;
+//!
+//! let method = MethodConfig::table5(Algorithm::Nepso);
+//! let bounds = Bounds::uniform(3, -5.0, 5.0).unwrap();
+//! let rng = run_rng(1, &method.name, 0);
+//! let mut s = Session::new(method, SwarmOptions::default(), bounds, Direction::Minimize, rng)
+//!     .unwrap();
+//! while !s.is_done() {
+//!     let xs = s.ask().unwrap();
+//!     let values: Vec<f64> = xs.iter().map(|x| x.iter().map(|v| v * v).sum()).collect();
+//!     s.tell(&values).unwrap();
+//! }
+//! let bytes = s.to_bytes();
+//! let again = Session::from_bytes(&bytes).unwrap();
+//! assert_eq!(again.best_value(), s.best_value());
+//! ```
+
+use super::config::{build_solver, ConfigError, MethodConfig, SwarmOptions};
+use super::problem::{Bounds, Direction, Evaluation};
+use super::solver::{Solver, SolverState};
+use crate::seed::SearchRng;
+use serde::{Deserialize, Serialize};
+
+/// Why a session call was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SessionError {
+    /// The method or interpretation is invalid (the scenario's message).
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// `ask` was called while the positions of the previous `ask` have not
+    /// been told yet.
+    #[error("ask called twice: tell the {pending} values of the previous ask first")]
+    AskPending {
+        /// Rows of the pending ask.
+        pending: usize,
+    },
+    /// `tell` without a pending `ask`.
+    #[error("tell called without a pending ask")]
+    TellWithoutAsk,
+    /// `tell` got a different number of values than `ask` returned rows.
+    #[error("tell expects {expected} values (one per row of the last ask), got {got}")]
+    WrongCount {
+        /// Rows of the pending ask.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// `ask` after the budget is used up.
+    #[error("the generation budget is used up (the run is done)")]
+    Done,
+    /// Bytes that are not a saved session of this version.
+    #[error("not a saved nepso session: {0}")]
+    Decode(String),
+}
+
+/// What [`Session::to_bytes`] writes (CBOR, as the runner's checkpoints,
+/// so every `f64` and the random stream's position survive exactly).
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    format: u32,
+    method: MethodConfig,
+    options: SwarmOptions,
+    bounds: Bounds,
+    direction: Direction,
+    state: SolverState,
+    rng: SearchRng,
+    pending: Option<usize>,
+}
+
+const FORMAT: u32 = 1;
+
+/// One run: solver, state, random stream, and the pending ask.
+pub struct Session {
+    method: MethodConfig,
+    options: SwarmOptions,
+    bounds: Bounds,
+    direction: Direction,
+    solver: Box<dyn Solver>,
+    state: SolverState,
+    rng: SearchRng,
+    pending: Option<usize>,
+}
+
+impl Session {
+    /// Build the solver and its initial state; `rng` is used for `init` and
+    /// then for every `ask` and `tell`, as in the experiment runner.
+    pub fn new(
+        method: MethodConfig,
+        options: SwarmOptions,
+        bounds: Bounds,
+        direction: Direction,
+        mut rng: SearchRng,
+    ) -> Result<Self, SessionError> {
+        let solver = build_solver(&method, &options)?;
+        let state = solver.init(&bounds, direction, &mut rng);
+        Ok(Session {
+            method,
+            options,
+            bounds,
+            direction,
+            solver,
+            state,
+            rng,
+            pending: None,
+        })
+    }
+
+    /// The positions to evaluate next (as many rows as the solver asks for).
+    pub fn ask(&mut self) -> Result<Vec<Vec<f64>>, SessionError> {
+        if let Some(pending) = self.pending {
+            return Err(SessionError::AskPending { pending });
+        }
+        if self.is_done() {
+            return Err(SessionError::Done);
+        }
+        let xs = self.solver.ask(&mut self.state, &mut self.rng);
+        self.pending = Some(xs.len());
+        Ok(xs)
+    }
+
+    /// The values of the rows of the last `ask`, in order.
+    pub fn tell(&mut self, values: &[f64]) -> Result<(), SessionError> {
+        self.tell_evaluations(values.iter().map(|v| Evaluation::new(*v)).collect())
+    }
+
+    /// [`Session::tell`] with tagged evaluations.
+    pub fn tell_evaluations(&mut self, evaluations: Vec<Evaluation>) -> Result<(), SessionError> {
+        let expected = self.pending.ok_or(SessionError::TellWithoutAsk)?;
+        if evaluations.len() != expected {
+            return Err(SessionError::WrongCount {
+                expected,
+                got: evaluations.len(),
+            });
+        }
+        self.solver
+            .tell(&mut self.state, evaluations, &mut self.rng);
+        self.pending = None;
+        Ok(())
+    }
+
+    /// Whether the budget is used up.
+    pub fn is_done(&self) -> bool {
+        self.solver.is_done(&self.state)
+    }
+
+    /// Rows of the pending ask, if any.
+    pub fn pending(&self) -> Option<usize> {
+        self.pending
+    }
+
+    /// The solver state (counters, best so far, algorithm state).
+    pub fn state(&self) -> &SolverState {
+        &self.state
+    }
+
+    /// The method.
+    pub fn method(&self) -> &MethodConfig {
+        &self.method
+    }
+
+    /// The interpretation options.
+    pub fn options(&self) -> &SwarmOptions {
+        &self.options
+    }
+
+    /// The search box.
+    pub fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    /// Minimise or maximise.
+    pub fn direction(&self) -> Direction {
+        self.direction
+    }
+
+    /// Generations completed.
+    pub fn generation(&self) -> usize {
+        self.state.progress.generation
+    }
+
+    /// Evaluations told so far.
+    pub fn evaluations(&self) -> usize {
+        self.state.progress.evaluations
+    }
+
+    /// The best value so far (`None` before the first tell).
+    pub fn best_value(&self) -> Option<f64> {
+        self.state
+            .progress
+            .best
+            .as_ref()
+            .map(|b| b.evaluation.value)
+    }
+
+    /// The best position so far (`None` before the first tell).
+    pub fn best_position(&self) -> Option<&[f64]> {
+        self.state
+            .progress
+            .best
+            .as_ref()
+            .map(|b| b.position.as_slice())
+    }
+
+    /// Everything needed to continue the run exactly, as bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let saved = Saved {
+            format: FORMAT,
+            method: self.method.clone(),
+            options: self.options.clone(),
+            bounds: self.bounds.clone(),
+            direction: self.direction,
+            state: self.state.clone(),
+            rng: self.rng.clone(),
+            pending: self.pending,
+        };
+        let mut out = Vec::new();
+        ciborium::into_writer(&saved, &mut out).expect("writing CBOR to memory cannot fail");
+        out
+    }
+
+    /// A session saved by [`Session::to_bytes`]; continuing it gives the
+    /// same numbers as continuing the original.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, SessionError> {
+        let saved: Saved =
+            ciborium::from_reader(bytes).map_err(|e| SessionError::Decode(e.to_string()))?;
+        if saved.format != FORMAT {
+            return Err(SessionError::Decode(format!(
+                "format {} (this version reads {FORMAT})",
+                saved.format
+            )));
+        }
+        let solver = build_solver(&saved.method, &saved.options)?;
+        // The state must be the kind this solver drives, or ask/tell would
+        // panic on a foreign state.
+        let expected = solver.init(
+            &saved.bounds,
+            saved.direction,
+            &mut saved.rng.clone(), // a throw-away copy: only the kind is compared
+        );
+        if std::mem::discriminant(&expected.inner) != std::mem::discriminant(&saved.state.inner) {
+            return Err(SessionError::Decode(
+                "the solver state does not belong to the saved method".into(),
+            ));
+        }
+        Ok(Session {
+            method: saved.method,
+            options: saved.options,
+            bounds: saved.bounds,
+            direction: saved.direction,
+            solver,
+            state: saved.state,
+            rng: saved.rng,
+            pending: saved.pending,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::functions::by_name;
+    use crate::optim::{run_to_end, Algorithm};
+    use crate::seed::run_rng;
+
+    fn session(alg: Algorithm) -> Session {
+        let mut m = MethodConfig::table5(alg);
+        m.generations = 12;
+        let b = Bounds::uniform(4, -400.0, 400.0).unwrap();
+        Session::new(
+            m.clone(),
+            SwarmOptions::default(),
+            b,
+            Direction::Minimize,
+            run_rng(3, &m.name, 1),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn same_numbers_as_run_to_end_and_after_a_round_trip() {
+        let f = by_name("griewank-paper", 4).unwrap();
+        for alg in Algorithm::ALL {
+            let mut s = session(alg);
+            let solver = build_solver(s.method(), &SwarmOptions::default()).unwrap();
+            let mut rng = run_rng(3, &s.method().name, 1);
+            let reference = run_to_end(solver.as_ref(), f.as_ref(), &mut rng, |_| {});
+            let mut half = 0;
+            while !s.is_done() {
+                let xs = s.ask().unwrap();
+                if half == 5 {
+                    // Save between ask and tell: the pending ask survives.
+                    s = Session::from_bytes(&s.to_bytes()).unwrap();
+                }
+                let v: Vec<f64> = xs.iter().map(|x| f.cost(x)).collect();
+                s.tell(&v).unwrap();
+                half += 1;
+                if half == 7 {
+                    s = Session::from_bytes(&s.to_bytes()).unwrap();
+                }
+            }
+            assert_eq!(s.state(), &reference, "{alg:?}");
+        }
+    }
+
+    #[test]
+    fn misuse_is_an_error_not_a_panic() {
+        let mut s = session(Algorithm::Canonical);
+        assert_eq!(s.tell(&[1.0]), Err(SessionError::TellWithoutAsk));
+        let xs = s.ask().unwrap();
+        assert!(matches!(s.ask(), Err(SessionError::AskPending { .. })));
+        assert_eq!(
+            s.tell(&[1.0]),
+            Err(SessionError::WrongCount {
+                expected: xs.len(),
+                got: 1
+            })
+        );
+        s.tell(&vec![f64::NAN; xs.len()]).unwrap();
+        while !s.is_done() {
+            let n = s.ask().unwrap().len();
+            s.tell(&vec![0.5; n]).unwrap();
+        }
+        assert_eq!(s.ask().err(), Some(SessionError::Done));
+        assert!(matches!(
+            Session::from_bytes(b"junk"),
+            Err(SessionError::Decode(_))
+        ));
+        let mut m = MethodConfig::table5(Algorithm::Nepso);
+        m.k = None;
+        let e = Session::new(
+            m,
+            SwarmOptions::default(),
+            Bounds::uniform(2, 0.0, 1.0).unwrap(),
+            Direction::Minimize,
+            run_rng(1, "x", 0),
+        )
+        .err()
+        .unwrap();
+        assert!(e.to_string().contains("field `k`"), "{e}");
+    }
+}
