@@ -1,5 +1,5 @@
 # The two commands of the README. Both install what is missing first.
-.PHONY: deps reproduce test lint bench pytest python bench-python bbob-quick bbob
+.PHONY: deps reproduce test lint bench pytest python extra bench-python bbob-quick bbob
 
 # The Python bindings (python/) are tested in this venv; the extension is
 # built by maturin into cargo's own target dir, so the library is compiled
@@ -45,3 +45,28 @@ pytest: python
 # Benchmarks that print ratios (Rust/C, NEPSO/PSO, 2 workers/1 worker).
 bench: deps
 	cargo bench --workspace
+
+# Extras for the comparisons (not needed by the tests): pyswarms, nevergrad,
+# pycma, COCO (cocoex, cocopp), in their own venv with the package.
+EXTRA := .venv-bbob
+$(EXTRA)/.ready:
+	python3 -m venv $(EXTRA)
+	$(EXTRA)/bin/pip install -q numpy six matplotlib cma coco-experiment cocopp nevergrad pyswarms
+	touch $@
+
+extra: python $(EXTRA)/.ready
+	$(EXTRA)/bin/pip install -q --force-reinstall --no-deps target/wheels/nepso-*.whl
+
+# Python / Rust per-run time and pyswarms / nepso (prints ratios).
+bench-python: extra
+	cargo bench --bench optimisers --no-run
+	nice -n 15 $(EXTRA)/bin/python examples/python/bench.py \
+	  --rust $$(ls -t target/release/deps/optimisers-* | grep -v '\.d$$' | head -1)
+
+# BBOB through COCO: quick mode (4 functions, 2 instances, dims 2 and 5) and
+# the full experiment (about 35 min on the 2-core machine) -> results/bbob/.
+bbob-quick: extra
+	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py --quick --out target/bbob-quick --work target/bbob-quick-work
+
+bbob: extra
+	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py
