@@ -51,7 +51,7 @@ bench: deps
 EXTRA := .venv-bbob
 $(EXTRA)/.ready:
 	python3 -m venv $(EXTRA)
-	$(EXTRA)/bin/pip install -q numpy six matplotlib cma coco-experiment cocopp nevergrad pyswarms
+	$(EXTRA)/bin/pip install -q numpy six matplotlib pytest cma coco-experiment cocopp nevergrad pyswarms
 	touch $@
 
 extra: python $(EXTRA)/.ready

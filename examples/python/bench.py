@@ -10,7 +10,8 @@ optimisers --no-run` prints its path); without it only the Python side and
 the pyswarms ratio are printed. Like the Rust benchmark, this measures
 thread CPU time, median over rounds of a batch of runs, methods interleaved.
 Prints the ratios: Python / Rust (the binding's overhead) and pyswarms /
-nepso.
+nepso, for `run(f)` with a nepso.functions function (the loop stays in
+Rust) and for an ask/tell loop written in Python.
 """
 
 import argparse
@@ -33,8 +34,18 @@ METHODS = {
 
 
 def ours(alg, params, seed):
+    # run() with a nepso.functions function: the loop stays in Rust.
     opt = nepso.Optimizer(alg, BOUNDS, swarm=30, generations=50, seed=seed, **params)
     return opt.run(F)[1]
+
+
+def ours_ask_tell(alg, params, seed):
+    # The user's own loop in Python: ask, a Python callable, tell.
+    opt = nepso.Optimizer(alg, BOUNDS, swarm=30, generations=50, seed=seed, **params)
+    while not opt.done:
+        x = opt.ask()
+        opt.tell(F(x))
+    return opt.best_f
 
 
 def pyswarms_run(seed):
@@ -66,6 +77,8 @@ def main():
     ap.add_argument("--batch", type=int, default=20)
     args = ap.parse_args()
     cases = {name: (lambda s, a=alg, p=params: ours(a, p, s)) for name, (alg, params) in METHODS.items()}
+    for name, (alg, params) in METHODS.items():
+        cases[f"{name} (ask/tell loop)"] = lambda s, a=alg, p=params: ours_ask_tell(a, p, s)
     try:
         import logging
 
@@ -92,10 +105,13 @@ def main():
         for k in METHODS:
             print(f"  {k:<28} {rust[k]:>10.1f} us/run (Rust benchmark)")
         for k in METHODS:
-            print(f"  ratio Python / Rust, {k}: {med[k] / rust[k]:.3f}  (target <= 1.2)")
+            print(f"  ratio Python / Rust, {k}, run(f): {med[k] / rust[k]:.3f}  (target <= 1.2)")
+            loop = med[f"{k} (ask/tell loop)"]
+            print(f"  ratio Python / Rust, {k}, ask/tell loop in Python: {loop / rust[k]:.3f}")
     if "pyswarms GlobalBestPSO" in med:
         for k in METHODS:
-            print(f"  ratio pyswarms / nepso {k}: {med['pyswarms GlobalBestPSO'] / med[k]:.2f}")
+            for kk in (k, f"{k} (ask/tell loop)"):
+                print(f"  ratio pyswarms / nepso {kk}: {med['pyswarms GlobalBestPSO'] / med[kk]:.2f}")
 
 
 if __name__ == "__main__":

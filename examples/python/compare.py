@@ -3,7 +3,9 @@ nevergrad's PSO at the same budget on the paper's four functions.
 
 Budget: the paper's Table 5, 30 particles x 50 generations = 1500
 evaluations per run. Prints one table: mean best over the runs and the
-wall time per run (ms, the whole run in this process, including Python).
+time per run (ms of this thread's CPU time, the whole run including
+Python; CPU time rather than wall time, so that other jobs on the machine
+do not count).
 
     python examples/python/compare.py [--runs 10] [--seed 1]
 
@@ -118,9 +120,9 @@ def main():
             bounds = f.bounds(d)
             bests, times = [], []
             for r in range(args.runs):
-                t0 = time.perf_counter()
+                t0 = time.thread_time()
                 bests.append(run(f, bounds, nepso.run_seed(args.seed, name, r) % 2**32))
-                times.append(time.perf_counter() - t0)
+                times.append(time.thread_time() - t0)
             cells.append(f"{statistics.fmean(bests):>14.6g} {1e3 * statistics.fmean(times):>9.2f}")
         print(f"{name:<32}" + "".join(c.rjust(26) for c in cells))
     for m in missing:

@@ -3,7 +3,7 @@
 
 use crate::convert;
 use nepso::functions::TestFunction;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -13,10 +13,10 @@ use pyo3::prelude::*;
 /// the array's (some functions allow only one, e.g. rosenbrock-paper 2).
 #[pyclass(module = "nepso.functions", name = "TestFunction", frozen)]
 pub struct PyTestFunction {
-    name: String,
+    pub(crate) name: String,
 }
 
-fn build(name: &str, dim: usize) -> PyResult<TestFunction> {
+pub(crate) fn build(name: &str, dim: usize) -> PyResult<TestFunction> {
     TestFunction::new(name, dim).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
@@ -33,6 +33,17 @@ impl PyTestFunction {
     /// The values at the rows of `x` (an array of n values), or at the 1-D
     /// point `x` (a float).
     fn __call__(&self, py: Python<'_>, x: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+        // The common case, an (n, d) float64 array as `Optimizer.ask`
+        // returns it: read the rows in place (no conversion, no copy).
+        if let Ok(a) = x.downcast::<PyArray2<f64>>() {
+            let ro = a.readonly();
+            let v = ro.as_array();
+            let f = build(&self.name, v.ncols())?;
+            if let Some(flat) = v.as_slice() {
+                let out: Vec<f64> = flat.chunks_exact(v.ncols()).map(|r| f.value(r)).collect();
+                return Ok(PyArray1::from_vec(py, out).into_any().unbind());
+            }
+        }
         let (rows, d, one) = convert::rows(x)?;
         let f = build(&self.name, d)?;
         let out: Vec<f64> = py.allow_threads(|| rows.iter().map(|r| f.value(r)).collect());

@@ -123,7 +123,8 @@ impl Optimizer {
     /// Run to the end of the budget with `f`, and return (best_x, best_f).
     /// With `vectorized=True` (the default), `f` gets the (n, d) array of an
     /// ask and returns n values; otherwise it gets one 1-D row at a time and
-    /// returns a float.
+    /// returns a float. A function of `nepso.functions` is evaluated
+    /// without leaving Rust (the GIL is released for the whole run).
     #[pyo3(signature = (f, vectorized=true))]
     fn run<'py>(
         &mut self,
@@ -135,6 +136,19 @@ impl Optimizer {
             return Err(PyRuntimeError::new_err(
                 "run called with a pending ask: tell its values first",
             ));
+        }
+        if let Ok(tf) = f.downcast::<crate::functions::PyTestFunction>() {
+            let func = crate::functions::build(&tf.get().name, self.inner.bounds().dim())?;
+            let inner = &mut self.inner;
+            py.allow_threads(|| {
+                while !inner.is_done() {
+                    let xs = inner.ask()?;
+                    let v: Vec<f64> = xs.iter().map(|x| func.value(x)).collect();
+                    inner.tell(&v)?;
+                }
+                Ok(())
+            })
+            .map_err(session_err)?;
         }
         while !self.inner.is_done() {
             let x = self.ask(py)?;
