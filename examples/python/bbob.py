@@ -146,6 +146,27 @@ TARGETS = 10.0 ** np.arange(2, -8.01, -0.2)  # cocopp's 51 bbob targets
 CHECKPOINTS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000]
 
 
+def prune(folder, keep):
+    """Keep only the dimensions `keep` in a method's COCO logs (a run that was
+    stopped for time: its last dimension is incomplete)."""
+    import re
+
+    for info in folder.glob("*.info"):
+        blocks, cur = [], []
+        for line in info.read_text().splitlines(keepends=True):
+            if line.startswith("suite") and cur:
+                blocks.append(cur)
+                cur = []
+            cur.append(line)
+        if cur:
+            blocks.append(cur)
+        kept = [b for b in blocks if int(re.search(r"DIM = (\d+)", b[0]).group(1)) in keep]
+        info.write_text("".join("".join(b) for b in kept))
+    for data in folder.glob("data_f*/*_DIM*.*"):
+        if int(re.search(r"_DIM(\d+)\.", data.name).group(1)) not in keep:
+            data.unlink()
+
+
 def summarise(folders, dims, mult, out):
     import cocopp
 
@@ -212,6 +233,8 @@ def main():
     ap.add_argument("--work", default="target/bbob", help="COCO logs and cocopp output (not committed)")
     ap.add_argument("--no-run", action="store_true", help="only post-process the logs in --work")
     ap.add_argument("--no-post", action="store_true", help="only run (post-process later with --no-run)")
+    ap.add_argument("--dims-of", action="append", default=[], metavar="NAME=D,D",
+                    help="with --no-run: keep only these dimensions of a method's logs (a run stopped for time)")
     args = ap.parse_args()
     dims = [int(d) for d in args.dims.split(",")] if args.dims else ([2, 5] if args.quick else DIMS)
     instances = "1-2" if args.quick else "1-15"
@@ -243,6 +266,10 @@ def main():
     print(f"experiments: {time.time() - t0:.0f} s", flush=True)
     if args.no_post:
         return 0
+    for spec in args.dims_of:
+        name, ds = spec.split("=")
+        prune(folders[name], {int(d) for d in ds.split(",")})
+        print(f"  {name}: kept dimensions {ds} of its logs")
     summarise(folders, dims, args.budget, out)
     figures(folders, out, work)
     print(f"total: {time.time() - t0:.0f} s")
