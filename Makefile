@@ -31,10 +31,13 @@ $(VENV)/.ready: python/pyproject.toml
 	$(PY) -m pip install -q "maturin>=1.5,<2" numpy pytest
 	touch $@
 
-# Build the extension (release) and install it into the venv.
+# Build the extension and install it into the venv (release; MATURIN_PROFILE=
+# builds the dev profile instead: same numbers, it was not faster to build
+# from scratch here, 8 min 10 s against 7 min 35 s on the loaded machine).
+MATURIN_PROFILE ?= --release
 python: $(VENV)/.ready
 	rm -f target/wheels/nepso-*.whl
-	$(VENV)/bin/maturin build --release --quiet -m python/Cargo.toml -o target/wheels -i $(PY)
+	$(VENV)/bin/maturin build $(MATURIN_PROFILE) --quiet -m python/Cargo.toml -o target/wheels -i $(PY)
 	$(PY) -m pip install -q --force-reinstall --no-deps target/wheels/nepso-*.whl
 
 # The Python tests (the CLI-equality tests run the nepso binary NEPSO_BIN,
