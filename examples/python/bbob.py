@@ -167,6 +167,17 @@ def prune(folder, keep):
             data.unlink()
 
 
+def append_logs(src, dst):
+    """Add the COCO logs of another run of the same method (other
+    dimensions) to `dst`: its .info blocks and its data files."""
+    for info in src.glob("*.info"):
+        with open(dst / info.name, "a") as f:
+            f.write(info.read_text())
+    for data in src.glob("data_f*/*"):
+        (dst / data.parent.name).mkdir(exist_ok=True)
+        shutil.copy(data, dst / data.parent.name / data.name)
+
+
 def summarise(folders, dims, mult, out):
     import cocopp
 
@@ -235,6 +246,8 @@ def main():
     ap.add_argument("--no-post", action="store_true", help="only run (post-process later with --no-run)")
     ap.add_argument("--dims-of", action="append", default=[], metavar="NAME=D,D",
                     help="with --no-run: keep only these dimensions of a method's logs (a run stopped for time)")
+    ap.add_argument("--append-logs", action="append", default=[], metavar="NAME=DIR",
+                    help="with --no-run: add the logs of another run of NAME (other dimensions)")
     args = ap.parse_args()
     dims = [int(d) for d in args.dims.split(",")] if args.dims else ([2, 5] if args.quick else DIMS)
     instances = "1-2" if args.quick else "1-15"
@@ -270,6 +283,10 @@ def main():
         name, ds = spec.split("=")
         prune(folders[name], {int(d) for d in ds.split(",")})
         print(f"  {name}: kept dimensions {ds} of its logs")
+    for spec in args.append_logs:
+        name, src = spec.split("=")
+        append_logs(pathlib.Path(src), folders[name])
+        print(f"  {name}: added the logs of {src}")
     summarise(folders, dims, args.budget, out)
     figures(folders, out, work)
     print(f"total: {time.time() - t0:.0f} s")
