@@ -68,8 +68,8 @@ bench-python: extra
 
 # BBOB through COCO: quick mode (4 functions, 2 instances, dims 2 and 5) and
 # the full experiment -> results/bbob/ (our three methods: about 6 min on the
-# shared 2-core machine; pycma's CMA-ES and nevergrad's PSO cost far more per
-# evaluation in Python: see results/bbob/README.md for what was run).
+# loaded 2-core machine; nevergrad's PSO costs most: see results/bbob/README.md
+# for what was run and how long it took).
 bbob-quick: extra
 	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py --quick --out target/bbob-quick --work target/bbob-quick-work
 

@@ -171,8 +171,12 @@ def append_logs(src, dst):
     """Add the COCO logs of another run of the same method (other
     dimensions) to `dst`: its .info blocks and its data files."""
     for info in src.glob("*.info"):
-        with open(dst / info.name, "a") as f:
-            f.write(info.read_text())
+        old = (dst / info.name).read_text() if (dst / info.name).exists() else ""
+        new = info.read_text()
+        # cocoex leaves the last line without a newline: add them, or the
+        # next block's header would run into the previous data line.
+        sep = "" if old == "" or old.endswith("\n") else "\n"
+        (dst / info.name).write_text(old + sep + new + ("" if new.endswith("\n") else "\n"))
     for data in src.glob("data_f*/*"):
         (dst / data.parent.name).mkdir(exist_ok=True)
         shutil.copy(data, dst / data.parent.name / data.name)
