@@ -1,5 +1,12 @@
 # The two commands of the README. Both install what is missing first.
-.PHONY: deps reproduce test test-slurm lint bench
+.PHONY: deps reproduce test test-slurm lint bench pytest python extra bench-python bbob-quick bbob
+
+# The Python bindings (python/) are tested in this venv; the extension is
+# built by maturin into cargo's own target dir, so the library is compiled
+# once for both.
+VENV := .venv-test
+PY := $(VENV)/bin/python
+export CARGO_TARGET_DIR := $(CURDIR)/target
 
 deps:
 	@bash scripts/deps.sh
@@ -13,6 +20,30 @@ test: deps
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo test --workspace
+	cargo fmt --manifest-path python/Cargo.toml -- --check
+	cargo clippy --manifest-path python/Cargo.toml -- -D warnings
+	NEPSO_BIN=target/debug/nepso $(MAKE) --no-print-directory pytest
+
+# The venv: maturin, numpy, pytest from PyPI.
+$(VENV)/.ready: python/pyproject.toml
+	python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q "maturin>=1.5,<2" numpy pytest
+	touch $@
+
+# Build the extension and install it into the venv (release; MATURIN_PROFILE=
+# builds the dev profile instead: same numbers, it was not faster to build
+# from scratch here, 8 min 10 s against 7 min 35 s on the loaded machine).
+MATURIN_PROFILE ?= --release
+python: $(VENV)/.ready
+	rm -f target/wheels/nepso-*.whl
+	$(VENV)/bin/maturin build $(MATURIN_PROFILE) --quiet -m python/Cargo.toml -o target/wheels -i $(PY)
+	$(PY) -m pip install -q --force-reinstall --no-deps target/wheels/nepso-*.whl
+
+# The Python tests (the CLI-equality tests run the nepso binary NEPSO_BIN,
+# default target/release/nepso).
+pytest: python
+	$(PY) -m pytest -q -m "not slow" python/tests
 
 # A real Slurm run of docs/running.md's job array: a one-node cluster on this
 # machine (as root; installs slurm-wlm and munge where missing), 3 shards of
@@ -23,3 +54,30 @@ test-slurm: deps
 # Benchmarks that print ratios (Rust/C, NEPSO/PSO, 2 workers/1 worker).
 bench: deps
 	cargo bench --workspace
+
+# Extras for the comparisons (not needed by the tests): pyswarms, nevergrad,
+# pycma, COCO (cocoex, cocopp), in their own venv with the package.
+EXTRA := .venv-bbob
+$(EXTRA)/.ready:
+	python3 -m venv $(EXTRA)
+	$(EXTRA)/bin/pip install -q numpy six matplotlib pytest cma coco-experiment cocopp nevergrad pyswarms
+	touch $@
+
+extra: python $(EXTRA)/.ready
+	$(EXTRA)/bin/pip install -q --force-reinstall --no-deps target/wheels/nepso-*.whl
+
+# Python / Rust per-run time and pyswarms / nepso (prints ratios).
+bench-python: extra
+	cargo bench --bench optimisers --no-run
+	nice -n 15 $(EXTRA)/bin/python examples/python/bench.py \
+	  --rust $$(ls -t target/release/deps/optimisers-* | grep -v '\.d$$' | head -1)
+
+# BBOB through COCO: quick mode (4 functions, 2 instances, dims 2 and 5) and
+# the full experiment -> results/bbob/ (our three methods: about 6 min on the
+# loaded 2-core machine; nevergrad's PSO costs most: see results/bbob/README.md
+# for what was run and how long it took).
+bbob-quick: extra
+	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py --quick --out target/bbob-quick --work target/bbob-quick-work
+
+bbob: extra
+	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py

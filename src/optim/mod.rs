@@ -8,6 +8,7 @@
 //! * [`nepso`]: the experience repository, kernel smoother (22), e_best (19–21);
 //! * [`cmaes`], [`random_search`]: baselines NOT from the paper;
 //! * [`options`]: the interpretation options (`[interpretation]`), pure data;
+//! * [`session`]: one run as an object (ask/tell, errors instead of panics, bytes);
 //! * [`config`]: scenario-facing method parameters, validation, [`build_solver`].
 //!
 //! Using it on your own problem:
@@ -40,6 +41,7 @@ pub mod options;
 pub mod problem;
 pub mod random_search;
 pub mod rules;
+pub mod session;
 pub mod solver;
 pub mod swarm;
 
