@@ -33,6 +33,8 @@ enum Command {
     Evaluate(cli::evaluate::EvaluateArgs),
     /// Draw a trajectory written by `nepso evaluate`.
     Render(cli::evaluate::RenderArgs),
+    /// Add the robustness columns (R = 0.01, N = 20) to best-params.csv.
+    Robustness(cli::robustness::RobustnessArgs),
     /// Markdown tables (ranks, flags, cross-table) from results folders.
     Report(nepso::report::cli::ReportArgs),
 }
@@ -48,6 +50,7 @@ fn main() {
         Command::Check(a) => cli::inspect::check(a),
         Command::Evaluate(a) => cli::evaluate::evaluate(a),
         Command::Render(a) => cli::evaluate::render(a),
+        Command::Robustness(a) => cli::robustness::robustness(a),
         Command::Report(a) => nepso::report::cli::report(a),
     };
     if let Err(e) = result {

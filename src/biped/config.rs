@@ -17,6 +17,31 @@ pub enum Stepper {
     Quick,
 }
 
+/// Which point must stay above y_stable (the fall criterion; the paper
+/// only says the robot must not fall below y_stable "in the y axis
+/// direction").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FallCriterion {
+    /// The waist's centre below `y_stable` (default).
+    #[default]
+    Torso,
+    /// The midpoint of the two hip joints below `y_stable - torso_above_hip`
+    /// (the same standing margin, measured at the hips: tilting the waist
+    /// does not count as falling).
+    Hip,
+    /// Any body's centre (waist, thighs, shanks, feet) more than the standing
+    /// margin `torso_height - y_stable` below its initial height.
+    AnyLink,
+}
+
+/// Whether a value is its type's default (to keep new fields out of the
+/// serialised scenario, so content hashes of existing scenarios do not
+/// change).
+pub(crate) fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
+}
+
 /// PD control of eq. 8, read as `tau = kp (theta_t - theta) - kv dtheta`
 /// (kv >= 0 damps; the paper prints `+ kv dtheta` with its sign open),
 /// clamped to `[-torque_limit, torque_limit]`.
@@ -29,6 +54,11 @@ pub struct ControlConfig {
     pub kv: f64,
     /// Torque limit (N m).
     pub torque_limit: f64,
+    /// Start-up ramp (s): the CPG targets are scaled by `min(1, t / ramp)`,
+    /// so the robot starts from its straight standing pose and blends into
+    /// the pattern. 0 (default) applies the CPG targets from the first step.
+    #[serde(skip_serializing_if = "is_default")]
+    pub ramp: f64,
 }
 
 impl Default for ControlConfig {
@@ -37,6 +67,7 @@ impl Default for ControlConfig {
             kp: 20.0,
             kv: 0.1,
             torque_limit: 3.0,
+            ramp: 0.0,
         }
     }
 }
@@ -69,6 +100,9 @@ pub struct SimConfig {
     pub t_pre: f64,
     /// y_stable: the torso (waist centre) must stay above this height (m).
     pub y_stable: f64,
+    /// Which point must stay above `y_stable` (see [`FallCriterion`]).
+    #[serde(skip_serializing_if = "is_default")]
+    pub fall: FallCriterion,
 }
 
 impl Default for SimConfig {
@@ -86,6 +120,7 @@ impl Default for SimConfig {
             max_contacts: 4,
             t_pre: 10.0,
             y_stable: 0.27,
+            fall: FallCriterion::Torso,
         }
     }
 }
@@ -111,6 +146,55 @@ pub struct BipedConfig {
     /// Run each evaluation in a child process (`crate::sandbox::isolated`);
     /// `false` runs in-process (faster, but an ODE abort ends the process).
     pub isolate: bool,
+    /// The robust objective (off by default): a candidate's fitness is the
+    /// mean or a quantile over K perturbed episodes.
+    #[serde(skip_serializing_if = "is_default")]
+    pub robust: RobustConfig,
+}
+
+/// How a robust fitness aggregates its K episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// The mean fitness.
+    #[default]
+    Mean,
+    /// The lower quantile `robust.quantile` (e.g. 0.25), by the nearest-rank
+    /// rule on the sorted K values.
+    Quantile,
+}
+
+/// `[biped.robust]`: the fitness of a candidate x is the mean (or a
+/// quantile) of the fitness of K episodes with parameters
+/// `clip(x_i (1 + rel z_ki))`. The `z_k` are common random numbers: drawn
+/// once from `seed`, the same for every candidate of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobustConfig {
+    /// K, the perturbed episodes per candidate; 0 (default) = the nominal
+    /// fitness of one episode.
+    pub episodes: usize,
+    /// R, the relative perturbation.
+    pub rel: f64,
+    /// Mean or quantile.
+    pub aggregate: Aggregate,
+    /// The quantile for `aggregate = "quantile"`, in [0, 1].
+    pub quantile: f64,
+    /// The seed of the common random numbers. A scenario sets it, or the
+    /// experiment derives it from the scenario seed.
+    pub seed: Option<u64>,
+}
+
+impl Default for RobustConfig {
+    fn default() -> Self {
+        RobustConfig {
+            episodes: 0,
+            rel: 0.01,
+            aggregate: Aggregate::Mean,
+            quantile: 0.25,
+            seed: None,
+        }
+    }
 }
 
 impl Default for BipedConfig {
@@ -123,6 +207,7 @@ impl Default for BipedConfig {
             sim: SimConfig::default(),
             fitness: FitnessConfig::default(),
             isolate: true,
+            robust: RobustConfig::default(),
         }
     }
 }
@@ -195,6 +280,35 @@ impl BipedConfig {
         if !self.cpg.initial_x.is_finite() {
             return Err(("cpg.initial_x".into(), "must be finite".into()));
         }
+        for (n, v, max) in [
+            ("cpg.warmup", self.cpg.warmup, 100.0),
+            ("control.ramp", self.control.ramp, 100.0),
+        ] {
+            if !(v.is_finite() && (0.0..=max).contains(&v)) {
+                return Err((n.into(), format!("{v} must lie in [0, {max}] s")));
+            }
+        }
+        if s.fall == FallCriterion::Hip
+            && s.y_stable - self.model.torso_above_hip >= self.model.hip_height()
+        {
+            return Err((
+                "sim.fall".into(),
+                "`hip`: y_stable - torso_above_hip must be below the standing hip height".into(),
+            ));
+        }
+        let r = &self.robust;
+        if r.episodes > 10_000 {
+            return Err(("robust.episodes".into(), format!("{} must be <= 10000", r.episodes)));
+        }
+        if !(r.rel.is_finite() && (0.0..=1.0).contains(&r.rel)) {
+            return Err(("robust.rel".into(), format!("{} must lie in [0, 1]", r.rel)));
+        }
+        if !(0.0..=1.0).contains(&r.quantile) {
+            return Err((
+                "robust.quantile".into(),
+                format!("{} must lie in [0, 1]", r.quantile),
+            ));
+        }
         let f = &self.fitness;
         for (n, v) in [
             ("fitness.w1", f.w1),
@@ -205,6 +319,8 @@ impl BipedConfig {
             ("fitness.w6", f.w6),
             ("fitness.c_add", f.c_add),
             ("fitness.failure_fitness", f.failure_fitness),
+            ("fitness.eq28_min_forward", f.eq28_min_forward.unwrap_or(0.0)),
+            ("fitness.eq28_min_step", f.eq28_min_step.unwrap_or(0.0)),
         ] {
             if !v.is_finite() {
                 return Err((n.into(), "must be finite".into()));

@@ -7,7 +7,7 @@
 //! ends at T_pre or at the first step whose torso centre is below y_stable
 //! (a fall: T_f is that step's time).
 
-use super::config::{BipedConfig, Stepper};
+use super::config::{BipedConfig, FallCriterion, Stepper};
 use super::fitness::Measurements;
 use super::model::{body, joint_torques, Robot, WorldSettings};
 use super::trajectory::{Trajectory, TrajectoryRow};
@@ -90,6 +90,18 @@ pub fn run_episode_logged(
         .map_err(|e| EpisodeError::Rejected(e.to_string()))?;
     let mut net = CpgNetwork::new(cfg.cpg, *p);
     let dt = cfg.sim.dt;
+    if cfg.cpg.warmup > 0.0 {
+        for _ in 0..(cfg.cpg.warmup / dt).round() as u64 {
+            net.step(dt);
+        }
+    }
+    let ramp = cfg.control.ramp;
+    let margin = cfg.model.torso_height() - cfg.sim.y_stable;
+    let heights0: Vec<f64> = robot
+        .bodies
+        .iter()
+        .map(|&b| robot.world.position(b)[1])
+        .collect();
     let steps = (cfg.sim.t_pre / dt).round() as u64;
     let c = &cfg.control;
     let pos = |r: &Robot, b: usize| r.world.position(r.bodies[b]);
@@ -104,7 +116,13 @@ pub fn run_episode_logged(
         t.push(TrajectoryRow::capture(&robot, 0.0, a, net.targets(), 0));
     }
     for k in 0..steps {
-        let targets = net.targets();
+        let mut targets = net.targets();
+        if ramp > 0.0 {
+            let f = (k as f64 * dt / ramp).min(1.0);
+            for t in targets.iter_mut() {
+                *t *= f;
+            }
+        }
         if targets.iter().any(|v| !v.is_finite()) {
             return Err(EpisodeError::CpgNotFinite(k as f64 * dt));
         }
@@ -143,7 +161,19 @@ pub fn run_episode_logged(
                 robot.world.contact_count(),
             ));
         }
-        if torso[1] < cfg.sim.y_stable {
+        let fallen = match cfg.sim.fall {
+            FallCriterion::Torso => torso[1] < cfg.sim.y_stable,
+            FallCriterion::Hip => {
+                let hip = 0.5 * (robot.anchor(0)[1] + robot.anchor(3)[1]);
+                hip < cfg.sim.y_stable - cfg.model.torso_above_hip
+            }
+            FallCriterion::AnyLink => robot
+                .bodies
+                .iter()
+                .zip(&heights0)
+                .any(|(&b, &h0)| robot.world.position(b)[1] < h0 - margin),
+        };
+        if fallen {
             stayed_up = false;
             t_f = time;
             break;

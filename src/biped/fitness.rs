@@ -25,6 +25,16 @@ pub struct FitnessConfig {
     /// rejected or whose sandbox died: below anything eqs. 27–28 reach for
     /// a 10 s episode (eq. 27 ≥ -w1 × distance fallen back, a few metres).
     pub failure_fitness: f64,
+    /// Fig. 16 reading "stay up and move": when set (m), eq. 28 needs the
+    /// torso to have moved forward by at least this much (or a step of
+    /// `eq28_min_step`); a robot that stays up without it is scored by
+    /// eq. 27 with T_f = T_pre. Unset (default): staying up is enough.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eq28_min_forward: Option<f64>,
+    /// Fig. 16 reading "stay up and step": when set (m), eq. 28 needs
+    /// S_max >= this (or the forward distance of `eq28_min_forward`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eq28_min_step: Option<f64>,
 }
 
 impl Default for FitnessConfig {
@@ -38,6 +48,8 @@ impl Default for FitnessConfig {
             w6: 5.0,
             c_add: 20.0,
             failure_fitness: -100.0,
+            eq28_min_forward: None,
+            eq28_min_step: None,
         }
     }
 }
@@ -83,7 +95,11 @@ impl Branch {
 
 /// The selection of Fig. 16 (our reading) and the chosen equation.
 pub fn fitness(m: &Measurements, w: &FitnessConfig) -> (f64, Branch) {
-    if m.stayed_up {
+    let moved = match (w.eq28_min_forward, w.eq28_min_step) {
+        (None, None) => true,
+        (f, s) => f.is_some_and(|f| m.torso_x >= f) || s.is_some_and(|s| m.s_max >= s),
+    };
+    if m.stayed_up && moved {
         (
             w.c_add + w.w4 * m.torso_x + w.w5 * m.s_max - w.w6 * m.torso_z.abs(),
             Branch::Eq28,
@@ -130,5 +146,40 @@ mod tests {
         let (f, b) = fitness(&m, &FitnessConfig::default());
         assert_eq!(b, Branch::Eq28);
         assert!((f - 45.1).abs() < 1e-12, "{f}");
+    }
+
+    #[test]
+    fn stay_up_and_move_reading() {
+        let stand = Measurements {
+            torso_x: 0.01,
+            left_foot_x: 0.0,
+            right_foot_x: 0.02,
+            torso_z: 0.0,
+            s_max: 0.02,
+            t_f: 10.0,
+            stayed_up: true,
+        };
+        let w = FitnessConfig {
+            eq28_min_forward: Some(0.1),
+            ..FitnessConfig::default()
+        };
+        // Stayed up but did not move: eq. 27 with T_f = T_pre:
+        // 2 * 0 + 5 * 0.02 + 10 = 10.1
+        let (f, b) = fitness(&stand, &w);
+        assert_eq!(b, Branch::Eq27);
+        assert!((f - 10.1).abs() < 1e-12, "{f}");
+        // The default reading: eq. 28.
+        assert_eq!(fitness(&stand, &FitnessConfig::default()).1, Branch::Eq28);
+        // A step of 2 cm is enough when the step rule allows it.
+        let w2 = FitnessConfig {
+            eq28_min_step: Some(0.02),
+            ..w
+        };
+        assert_eq!(fitness(&stand, &w2).1, Branch::Eq28);
+        let moved = Measurements {
+            torso_x: 0.2,
+            ..stand
+        };
+        assert_eq!(fitness(&moved, &w).1, Branch::Eq28);
     }
 }

@@ -9,9 +9,12 @@ pub mod episode;
 pub mod fitness;
 pub mod model;
 pub mod render;
+pub mod robustness;
 pub mod trajectory;
 
-pub use config::{BipedConfig, ControlConfig, SimConfig, Stepper};
+pub use config::{
+    Aggregate, BipedConfig, ControlConfig, FallCriterion, RobustConfig, SimConfig, Stepper,
+};
 pub use episode::{run_episode, EpisodeError};
 pub use fitness::{fitness, Branch, FitnessConfig, Measurements};
 pub use model::ModelConfig;
@@ -55,6 +58,9 @@ pub struct BipedProblem {
     config: BipedConfig,
     space: ParamSpace,
     bounds: Bounds,
+    /// The robust objective's common random numbers: one multiplier vector
+    /// per episode (empty when `robust.episodes = 0`).
+    crn: Vec<Vec<f64>>,
 }
 
 impl BipedProblem {
@@ -68,10 +74,15 @@ impl BipedProblem {
             field: "tau1_range".into(),
             message: e.to_string(),
         })?;
+        let r = &config.robust;
+        let crn = (0..r.episodes)
+            .map(|k| robustness::multipliers(r.seed.unwrap_or(0), k, space.specs().len(), r.rel))
+            .collect();
         Ok(BipedProblem {
             config,
             space,
             bounds,
+            crn,
         })
     }
 
@@ -142,12 +153,63 @@ impl BipedProblem {
         }
     }
 
-    /// Evaluate with the configured isolation.
+    /// The search box.
+    pub fn bounds_ref(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    /// The fitness the search sees: the nominal one ([`Self::nominal_outcome`])
+    /// or, with `robust.episodes = K > 0`, the mean or quantile over the K
+    /// episodes of [`Self::robust_outcome_in_process`], with the configured
+    /// isolation (all K episodes in one child).
     pub fn outcome(&self, x: &[f64]) -> Outcome {
-        if !self.config.isolate {
-            return self.outcome_in_process(x, None);
+        if self.crn.is_empty() {
+            return self.nominal_outcome(x);
         }
-        match crate::sandbox::isolated(|| self.outcome_in_process(x, None)) {
+        self.isolated(|| self.robust_outcome_in_process(x))
+    }
+
+    /// The robust fitness in this process: K episodes at
+    /// `clip(x_i m_ki)` with the common multipliers `m_k`; value = the
+    /// aggregate of their fitness values (failures count with the failure
+    /// fitness); tag `eq28` when every episode ended in eq. 28, else `eq27`,
+    /// or the first failure's tag when an episode failed. No measurements.
+    pub fn robust_outcome_in_process(&self, x: &[f64]) -> Outcome {
+        let outs: Vec<Outcome> = self
+            .crn
+            .iter()
+            .map(|m| {
+                if x.len() != m.len() {
+                    return self.outcome_in_process(x, None);
+                }
+                self.outcome_in_process(&robustness::perturb(x, &self.bounds, m), None)
+            })
+            .collect();
+        let values: Vec<f64> = outs.iter().map(|o| o.value).collect();
+        let failed = outs.iter().find(|o| o.tag.starts_with("failed"));
+        let tag = match failed {
+            Some(f) => f.tag.clone(),
+            None if outs.iter().all(|o| o.tag == "eq28") => "eq28".into(),
+            None => "eq27".into(),
+        };
+        Outcome {
+            value: robustness::aggregate(&values, &self.config.robust),
+            tag,
+            measurements: None,
+            error: failed.and_then(|f| f.error.clone()),
+        }
+    }
+
+    /// One episode with the configured isolation (the fitness of eqs. 27–28).
+    pub fn nominal_outcome(&self, x: &[f64]) -> Outcome {
+        self.isolated(|| self.outcome_in_process(x, None))
+    }
+
+    fn isolated(&self, f: impl Fn() -> Outcome) -> Outcome {
+        if !self.config.isolate {
+            return f();
+        }
+        match crate::sandbox::isolated(f) {
             Ok(o) => o,
             Err(e) => Outcome {
                 value: self.config.fitness.failure_fitness,

@@ -1,6 +1,7 @@
 //! `nepso evaluate` (one parameter vector through one episode) and
 //! `nepso render` (a trajectory CSV into a gait picture).
 
+use crate::biped::robustness::{self, PerturbSpec};
 use crate::biped::{render, BipedConfig, BipedProblem, Trajectory};
 use crate::cpg::ParamSpace;
 use anyhow::Context;
@@ -31,6 +32,21 @@ pub struct EvaluateArgs {
     /// Table 12) instead of refusing them.
     #[arg(long)]
     pub unchecked: bool,
+    /// Also replay N perturbed copies: every parameter multiplied by
+    /// (1 + R N(0, 1)) and clipped to its range, evaluated in parallel
+    /// (sandboxed unless the configuration says `isolate = false`).
+    #[arg(long, value_name = "N")]
+    pub perturb: Option<usize>,
+    /// R of `--perturb`.
+    #[arg(long, default_value_t = 0.01, value_name = "R")]
+    pub rel: f64,
+    /// Seed of the `--perturb` draws (the same seed gives the same draws).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Write one row per `--perturb` draw (draw, branch, fitness, torso_x,
+    /// walks, the perturbed parameters) to this CSV.
+    #[arg(long, value_name = "CSV")]
+    pub perturb_csv: Option<PathBuf>,
 }
 
 /// Arguments of `nepso render`.
@@ -207,6 +223,48 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     println!("branch       {}", o.tag);
     println!("fitness      {:?}", o.value);
     println!("wall time    {wall:.3} s");
+    if let Some(n) = args.perturb {
+        anyhow::ensure!(
+            args.rel.is_finite() && (0.0..=1.0).contains(&args.rel),
+            "--rel {} must lie in [0, 1]",
+            args.rel
+        );
+        let spec = PerturbSpec {
+            n,
+            rel: args.rel,
+            seed: args.seed,
+        };
+        let t0 = std::time::Instant::now();
+        let rep = robustness::replay(&problem, &x, &spec);
+        let s = rep.summary();
+        println!(
+            "perturbed    {n} copies, R = {}, seed {} ({:.3} s)",
+            args.rel,
+            args.seed,
+            t0.elapsed().as_secs_f64()
+        );
+        println!(
+            "eq28         {} of {} ({:.3})",
+            s.eq28,
+            s.n,
+            s.eq28_fraction()
+        );
+        println!(
+            "walk         {} of {} ({:.3}) (eq28 and torso_x > 0.5 m)",
+            s.walks,
+            s.n,
+            s.walk_fraction()
+        );
+        println!(
+            "fitness      min {:?} median {:?} max {:?}",
+            s.min, s.median, s.max
+        );
+        if let Some(p) = &args.perturb_csv {
+            std::fs::write(p, robustness::replay_csv(&problem.parameter_names(), &rep))
+                .with_context(|| format!("writing {}", p.display()))?;
+            println!("draws        {}", p.display());
+        }
+    }
     if let Some(p) = &args.trajectory {
         let f = std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
         traj.write_csv(std::io::BufWriter::new(f), args.every)?;

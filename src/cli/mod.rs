@@ -5,4 +5,5 @@ pub mod evaluate;
 pub mod inspect;
 pub mod merge;
 pub mod reproduce;
+pub mod robustness;
 pub mod run;

@@ -4,6 +4,7 @@
 pub mod network;
 pub mod oscillator;
 pub mod params;
+pub mod table12;
 
 pub use network::{CpgConfig, CpgNetwork, OutputMapping, JOINTS};
 pub use oscillator::{MatsuokaConstants, OscState};

@@ -61,6 +61,11 @@ pub struct CpgConfig {
     /// leg); all other states start at zero. A nonzero start is needed:
     /// x1 = x2 is an invariant set on which nothing oscillates.
     pub initial_x: f64,
+    /// Seconds the network runs on its own before the episode starts (the
+    /// CPG's initial state read as "already on its rhythm"); 0 (default)
+    /// starts the episode at the initial state above.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub warmup: f64,
 }
 
 impl Default for CpgConfig {
@@ -70,8 +75,13 @@ impl Default for CpgConfig {
             output: OutputMapping::default(),
             h_c_scale: 1.0,
             initial_x: 0.1,
+            warmup: 0.0,
         }
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The running network.

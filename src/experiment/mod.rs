@@ -19,6 +19,7 @@ pub mod job;
 pub mod merge;
 pub mod outputs;
 pub mod progress;
+pub mod robust_columns;
 pub mod runner;
 pub mod scenario;
 pub mod setup;

@@ -70,7 +70,14 @@ impl Experiment {
                 ProblemInstance::Function(f)
             }
             ProblemKind::Biped => {
-                let config = s.biped.clone().unwrap_or_default();
+                let mut config = s.biped.clone().unwrap_or_default();
+                // The robust objective's common random numbers come from
+                // the scenario seed, never from a solver's stream.
+                if config.robust.seed.is_none() {
+                    config.robust.seed = Some(crate::seed::splitmix64(
+                        s.experiment.seed ^ crate::seed::fnv1a("biped.robust"),
+                    ));
+                }
                 let p = BipedProblem::new(config).map_err(|e| biped_error(&loaded, e))?;
                 ProblemInstance::Biped(Box::new(p))
             }
