@@ -35,6 +35,8 @@ enum Command {
     Render(cli::evaluate::RenderArgs),
     /// Add the robustness columns (R = 0.01, N = 20) to best-params.csv.
     Robustness(cli::robustness::RobustnessArgs),
+    /// The robot-readings study: random-vector eq. 28 rate, short PSO, Table 12.
+    CpgStudy(cli::cpg_study::CpgStudyArgs),
     /// Markdown tables (ranks, flags, cross-table) from results folders.
     Report(nepso::report::cli::ReportArgs),
 }
@@ -51,6 +53,7 @@ fn main() {
         Command::Evaluate(a) => cli::evaluate::evaluate(a),
         Command::Render(a) => cli::evaluate::render(a),
         Command::Robustness(a) => cli::robustness::robustness(a),
+        Command::CpgStudy(a) => cli::cpg_study::cpg_study(a),
         Command::Report(a) => nepso::report::cli::report(a),
     };
     if let Err(e) = result {

@@ -80,6 +80,14 @@ fn small_cpg_search_matches_the_golden_files() {
 }
 
 #[test]
+fn small_robust_cpg_search_matches_the_golden_files() {
+    check(
+        "biped-robust-small",
+        &["curves.csv", "summary.csv", "best-params.csv"],
+    );
+}
+
+#[test]
 fn golden_curves_are_sane() {
     if std::env::var_os("NEPSO_BLESS").is_some() {
         return; // the files are being rewritten concurrently

@@ -1,6 +1,7 @@
 //! The command-line interface's subcommands (the binary `nepso` parses the
 //! arguments and dispatches here).
 
+pub mod cpg_study;
 pub mod evaluate;
 pub mod inspect;
 pub mod merge;

@@ -15,6 +15,7 @@
 //! The one exception is the wall-clock `mean_time_us` (empty with
 //! `--no-timing`).
 
+pub mod cpg_study;
 pub mod job;
 pub mod merge;
 pub mod outputs;

@@ -38,6 +38,10 @@ pub struct FolderResult {
     /// Overrides of `[[methods]]` parameters that differ between folders
     /// are not parsed; the rows are the methods in `summary.csv` order.
     pub rows: Vec<MethodRow>,
+    /// From `best-params.csv` (biped searches, after `nepso robustness`):
+    /// per method, the robustness header and the cells of its best gait
+    /// (`robust_eq28_*`, `robust_walk_*` columns), e.g. `eq28 0.95, walk 0.6`.
+    pub robust: Option<(String, Vec<(String, String)>)>,
 }
 
 fn cell(rec: &csv::StringRecord, idx: Option<usize>) -> Option<&str> {
@@ -124,6 +128,28 @@ fn render_value(v: &toml::Value) -> String {
     }
 }
 
+/// The robustness cells of a `best-params.csv`, if it has them.
+fn load_robust(path: &Path) -> Result<Option<(String, Vec<(String, String)>)>> {
+    let mut rd = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let h: Vec<String> = rd.headers()?.iter().map(str::to_string).collect();
+    let find = |p: &str| h.iter().position(|c| c.starts_with(p));
+    let (Some(e), Some(w), Some(m)) = (find("robust_eq28_"), find("robust_walk_"), h.iter().position(|c| c == "method")) else {
+        return Ok(None);
+    };
+    let tail = h[e].trim_start_matches("robust_eq28_").replace('_', ", ");
+    let mut cells = Vec::new();
+    for rec in rd.records() {
+        let rec = rec?;
+        let f = |i: usize| rec.get(i).unwrap_or("").parse::<f64>().ok();
+        let txt = match (f(e), f(w)) {
+            (Some(a), Some(b)) => format!("eq28 {a:.2}, walk {b:.2}"),
+            _ => "–".to_string(),
+        };
+        cells.push((rec.get(m).unwrap_or("").to_string(), txt));
+    }
+    Ok(Some((format!("best gait robust ({tail})"), cells)))
+}
+
 /// Read `dir/summary.csv` and (if present) `dir/scenario.toml`.
 pub fn load_folder(dir: &Path) -> Result<FolderResult> {
     let summary = dir.join("summary.csv");
@@ -142,7 +168,12 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
         maximise: false,
         interpretation: Vec::new(),
         rows,
+        robust: None,
     };
+    let best = dir.join("best-params.csv");
+    if best.is_file() {
+        out.robust = load_robust(&best)?;
+    }
     let scen = dir.join("scenario.toml");
     if scen.is_file() {
         let text = std::fs::read_to_string(&scen)

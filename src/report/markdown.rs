@@ -116,6 +116,10 @@ fn folder_section(out: &mut String, f: &FolderResult, o: &ReportOptions) {
         head.push_str(" solved |");
         rule.push_str("---|");
     }
+    if let Some((h, _)) = &f.robust {
+        let _ = write!(head, " {h} |");
+        rule.push_str("---|");
+    }
     let _ = writeln!(out, "{head}\n{rule}");
     let ranks = paper_ranks(f);
     for (r, rank) in f.rows.iter().zip(&ranks) {
@@ -136,6 +140,13 @@ fn folder_section(out: &mut String, f: &FolderResult, o: &ReportOptions) {
         );
         if solved {
             let _ = write!(out, " {} |", yes_no(r.mean_best < o.solved_threshold));
+        }
+        if let Some((_, cells)) = &f.robust {
+            let c = cells
+                .iter()
+                .find(|(m, _)| *m == r.method)
+                .map_or("–", |(_, c)| c.as_str());
+            let _ = write!(out, " {c} |");
         }
         out.push('\n');
     }
