@@ -9,7 +9,13 @@ fn posture(p: &BipedProblem, hip2: f64, knee: f64, ankle2: f64) -> Vec<f64> {
     let s = p.space();
     let mut x = vec![0.0; s.specs().len()];
     x[s.index("center_tau1").unwrap()] = 0.1;
-    for g in ["gamma_hip", "gamma_hip2", "gamma_knee", "gamma_ankle1", "gamma_ankle2"] {
+    for g in [
+        "gamma_hip",
+        "gamma_hip2",
+        "gamma_knee",
+        "gamma_ankle1",
+        "gamma_ankle2",
+    ] {
         x[s.index(g).unwrap()] = 0.5;
     }
     x[s.index("hip2_offset").unwrap()] = hip2;
@@ -123,7 +129,10 @@ fn out_of_range_readings_name_their_field() {
         ("control.ramp", Box::new(|c| c.control.ramp = -1.0)),
         ("cpg.warmup", Box::new(|c| c.cpg.warmup = f64::NAN)),
         ("robust.rel", Box::new(|c| c.robust.rel = 2.0)),
-        ("robust.quantile", Box::new(|c| c.robust.quantile = f64::NAN)),
+        (
+            "robust.quantile",
+            Box::new(|c| c.robust.quantile = f64::NAN),
+        ),
         (
             "fitness.eq28_min_forward",
             Box::new(|c| c.fitness.eq28_min_forward = Some(f64::INFINITY)),

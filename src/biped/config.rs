@@ -298,7 +298,10 @@ impl BipedConfig {
         }
         let r = &self.robust;
         if r.episodes > 10_000 {
-            return Err(("robust.episodes".into(), format!("{} must be <= 10000", r.episodes)));
+            return Err((
+                "robust.episodes".into(),
+                format!("{} must be <= 10000", r.episodes),
+            ));
         }
         if !(r.rel.is_finite() && (0.0..=1.0).contains(&r.rel)) {
             return Err(("robust.rel".into(), format!("{} must lie in [0, 1]", r.rel)));
@@ -319,7 +322,10 @@ impl BipedConfig {
             ("fitness.w6", f.w6),
             ("fitness.c_add", f.c_add),
             ("fitness.failure_fitness", f.failure_fitness),
-            ("fitness.eq28_min_forward", f.eq28_min_forward.unwrap_or(0.0)),
+            (
+                "fitness.eq28_min_forward",
+                f.eq28_min_forward.unwrap_or(0.0),
+            ),
             ("fitness.eq28_min_step", f.eq28_min_step.unwrap_or(0.0)),
         ] {
             if !v.is_finite() {

@@ -203,12 +203,36 @@ mod tests {
     fn draws_are_a_prefix_and_clipped() {
         let b = Bounds::new(vec![0.0, -1.0], vec![1.0, 1.0]).unwrap();
         let x = [0.999, 0.5];
-        let a = perturbed_copies(&x, &b, &PerturbSpec { n: 5, rel: 0.1, seed: 3 });
-        let c = perturbed_copies(&x, &b, &PerturbSpec { n: 8, rel: 0.1, seed: 3 });
+        let a = perturbed_copies(
+            &x,
+            &b,
+            &PerturbSpec {
+                n: 5,
+                rel: 0.1,
+                seed: 3,
+            },
+        );
+        let c = perturbed_copies(
+            &x,
+            &b,
+            &PerturbSpec {
+                n: 8,
+                rel: 0.1,
+                seed: 3,
+            },
+        );
         assert_eq!(a[..], c[..5]);
         assert!(a.iter().all(|v| b.contains(v)));
         assert!(a.iter().any(|v| v[0] == 1.0), "some draw clips at the top");
-        let d = perturbed_copies(&x, &b, &PerturbSpec { n: 5, rel: 0.1, seed: 4 });
+        let d = perturbed_copies(
+            &x,
+            &b,
+            &PerturbSpec {
+                n: 5,
+                rel: 0.1,
+                seed: 4,
+            },
+        );
         assert_ne!(a, d);
     }
 

@@ -217,7 +217,10 @@ pub fn study_reading(r: &Reading, o: &StudyOptions) -> Result<ReadingResult> {
         .count();
     // (b) the short PSO, stopped at eq. 28.
     let s = exp.scenario();
-    let method = s.methods.first().context("the study needs one [[methods]]")?;
+    let method = s
+        .methods
+        .first()
+        .context("the study needs one [[methods]]")?;
     let solver = &exp.solvers[0];
     let t1 = Instant::now();
     let mut first = Vec::new();
@@ -308,10 +311,10 @@ pub fn readings_csv(rows: &[ReadingResult]) -> String {
             .collect();
         let bests: Vec<String> = r.pso_best.iter().map(|v| format!("{v:.4}")).collect();
         let t = &r.table12[0];
-        let best = r
-            .table12
-            .iter()
-            .fold(&r.table12[0], |a, b| if b.fitness > a.fitness { b } else { a });
+        let best = r.table12.iter().fold(
+            &r.table12[0],
+            |a, b| if b.fitness > a.fitness { b } else { a },
+        );
         let tx = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
         let _ = writeln!(
             s,

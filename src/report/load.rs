@@ -130,10 +130,15 @@ fn render_value(v: &toml::Value) -> String {
 
 /// The robustness cells of a `best-params.csv`, if it has them.
 fn load_robust(path: &Path) -> Result<Option<(String, Vec<(String, String)>)>> {
-    let mut rd = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut rd =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
     let h: Vec<String> = rd.headers()?.iter().map(str::to_string).collect();
     let find = |p: &str| h.iter().position(|c| c.starts_with(p));
-    let (Some(e), Some(w), Some(m)) = (find("robust_eq28_"), find("robust_walk_"), h.iter().position(|c| c == "method")) else {
+    let (Some(e), Some(w), Some(m)) = (
+        find("robust_eq28_"),
+        find("robust_walk_"),
+        h.iter().position(|c| c == "method"),
+    ) else {
         return Ok(None);
     };
     let tail = h[e].trim_start_matches("robust_eq28_").replace('_', ", ");
