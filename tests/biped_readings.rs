@@ -125,7 +125,8 @@ fn warm_up_and_initial_state_change_an_oscillating_episode() {
 
 #[test]
 fn out_of_range_readings_name_their_field() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut BipedConfig)>)> = vec![
+    type Edit = Box<dyn Fn(&mut BipedConfig)>;
+    let cases: Vec<(&str, Edit)> = vec![
         ("control.ramp", Box::new(|c| c.control.ramp = -1.0)),
         ("cpg.warmup", Box::new(|c| c.cpg.warmup = f64::NAN)),
         ("robust.rel", Box::new(|c| c.robust.rel = 2.0)),

@@ -15,8 +15,10 @@ fn walker() -> Vec<f64> {
 }
 
 fn config(t_pre: f64) -> BipedConfig {
-    let mut c = BipedConfig::default();
-    c.tau1_range = nepso::cpg::Tau1Range::Narrow;
+    let mut c = BipedConfig {
+        tau1_range: nepso::cpg::Tau1Range::Narrow,
+        ..Default::default()
+    };
     c.sim.t_pre = t_pre;
     c
 }

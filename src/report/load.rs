@@ -41,8 +41,11 @@ pub struct FolderResult {
     /// From `best-params.csv` (biped searches, after `nepso robustness`):
     /// per method, the robustness header and the cells of its best gait
     /// (`robust_eq28_*`, `robust_walk_*` columns), e.g. `eq28 0.95, walk 0.6`.
-    pub robust: Option<(String, Vec<(String, String)>)>,
+    pub robust: Option<RobustCells>,
 }
+
+/// The robustness header of a folder and, per method, its cell.
+pub type RobustCells = (String, Vec<(String, String)>);
 
 fn cell(rec: &csv::StringRecord, idx: Option<usize>) -> Option<&str> {
     idx.and_then(|i| rec.get(i))
@@ -129,7 +132,7 @@ fn render_value(v: &toml::Value) -> String {
 }
 
 /// The robustness cells of a `best-params.csv`, if it has them.
-fn load_robust(path: &Path) -> Result<Option<(String, Vec<(String, String)>)>> {
+fn load_robust(path: &Path) -> Result<Option<RobustCells>> {
     let mut rd =
         csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
     let h: Vec<String> = rd.headers()?.iter().map(str::to_string).collect();
