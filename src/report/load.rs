@@ -219,6 +219,19 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
             out.interpretation
                 .push(("biped.tau1_range".to_string(), render_value(&r)));
         }
+        // The robot readings and the robust objective of issue 9 too.
+        let biped = v.get("biped");
+        for (table, keys) in [
+            ("robust", &["episodes", "rel", "aggregate", "quantile"][..]),
+            ("fitness", &["eq28_min_forward", "eq28_min_step"][..]),
+        ] {
+            for k in keys {
+                if let Some(x) = biped.and_then(|b| b.get(table)).and_then(|t| t.get(k)) {
+                    out.interpretation
+                        .push((format!("biped.{table}.{k}"), render_value(x)));
+                }
+            }
+        }
     }
     Ok(out)
 }
