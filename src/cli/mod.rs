@@ -8,3 +8,4 @@ pub mod merge;
 pub mod reproduce;
 pub mod robustness;
 pub mod run;
+pub mod sweep;

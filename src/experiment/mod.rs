@@ -23,12 +23,14 @@ pub mod progress;
 pub mod robust_columns;
 pub mod runner;
 pub mod scenario;
+pub mod seeding;
 pub mod setup;
 pub mod store;
+pub mod sweep;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;
 pub use outputs::{Summary, SummaryRow};
 pub use runner::{install_interrupt_handler, run, stop_requested, RunOptions, RunOutcome};
-pub use scenario::{LoadedScenario, Scenario, ScenarioError};
+pub use scenario::{LoadedScenario, Scenario, ScenarioError, Seeding};
 pub use setup::{Experiment, ProblemInstance};
