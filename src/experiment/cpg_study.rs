@@ -5,9 +5,9 @@
 //!
 //! The scenario is an ordinary biped scenario (its first method is the
 //! short PSO, `experiment.runs` its seeds) plus a `[sweep]` table whose
-//! readings are expanded by [`expand_readings`] (the format of the sweep
-//! mechanism: `[sweep.axes]` with `mode = "one_at_a_time"` or `"product"`,
-//! and `[[sweep.cases]]`).
+//! readings are expanded by the sweep mechanism ([`expand_readings`]:
+//! `[sweep.axes]` with `mode = "one_at_a_time"` or `"product"`, and
+//! `[[sweep.cases]]`).
 //!
 //! Per reading:
 //! * (a) `random_n` vectors drawn uniformly in the reading's box (the same
@@ -18,7 +18,7 @@
 //! * (c) Table 12 under every mapping of [`Table12Mapping`]: branch,
 //!   fitness, torso_x, walks (eq. 28 and torso_x > 0.5 m).
 
-use super::scenario::{LoadedScenario, ScenarioError};
+use super::scenario::LoadedScenario;
 use super::setup::Experiment;
 use crate::biped::robustness::walks;
 use crate::cpg::table12::Table12Mapping;
@@ -41,102 +41,36 @@ pub struct Reading {
     pub loaded: LoadedScenario,
 }
 
-fn set_path(t: &mut toml::Table, path: &str, v: toml::Value) -> Result<()> {
-    let mut parts: Vec<&str> = path.split('.').collect();
-    let last = parts.pop().context("empty key path")?;
-    let mut cur = t;
-    for p in parts {
-        let e = cur
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        cur = e
-            .as_table_mut()
-            .with_context(|| format!("`{path}`: `{p}` is not a table"))?;
-    }
-    cur.insert(last.to_string(), v);
-    Ok(())
-}
-
-fn value_text(v: &toml::Value) -> String {
-    match v {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
 /// Expand the `[sweep]` table of a scenario file into readings (`base`
-/// first). Only `one_at_a_time` axes and `[[sweep.cases]]` are supported
-/// here (the study's needs); every reading is re-parsed and validated, so a
-/// bad value is the scenario's usual error naming the field.
+/// first) with the sweep mechanism ([`super::sweep::expand_file`]: axes,
+/// `mode`, `[[sweep.cases]]`); every reading is parsed and validated, so a
+/// bad value is the scenario's usual error naming the field. A file
+/// without `[sweep]` is the one reading `base`.
 pub fn expand_readings(path: &Path) -> Result<Vec<Reading>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let mut base: toml::Table = text
+    let table: toml::Table = text
         .parse()
         .with_context(|| format!("{}: not valid TOML", path.display()))?;
-    let sweep = base.remove("sweep");
-    let base_text = toml::to_string(&base)?;
-    let mut out = vec![Reading {
-        name: "base".into(),
-        fields: Vec::new(),
-        loaded: LoadedScenario::from_text(path, base_text).map_err(anyhow::Error::from)?,
-    }];
-    let Some(toml::Value::Table(sweep)) = sweep else {
-        return Ok(out);
-    };
-    let mode = sweep
-        .get("mode")
-        .and_then(|m| m.as_str())
-        .unwrap_or("one_at_a_time");
-    if mode != "one_at_a_time" {
-        bail!("sweep.mode = {mode:?}: the study supports \"one_at_a_time\"");
+    if !table.contains_key("sweep") {
+        return Ok(vec![Reading {
+            name: "base".into(),
+            fields: Vec::new(),
+            loaded: LoadedScenario::from_text(path, text).map_err(anyhow::Error::from)?,
+        }]);
     }
-    let mut combos: Vec<(String, Vec<(String, toml::Value)>)> = Vec::new();
-    if let Some(toml::Value::Table(axes)) = sweep.get("axes") {
-        for (k, vals) in axes {
-            let vals = vals
-                .as_array()
-                .with_context(|| format!("sweep.axes.\"{k}\" must be an array"))?;
-            for v in vals {
-                let short = k.rsplit('.').next().unwrap_or(k);
-                combos.push((
-                    format!("{short}={}", value_text(v)),
-                    vec![(k.clone(), v.clone())],
-                ));
-            }
-        }
+    let readings = super::sweep::expand_file(path).map_err(anyhow::Error::from)?;
+    if readings.iter().any(|r| r.base != readings[0].base) {
+        bail!("{}: the study takes one base scenario", path.display());
     }
-    if let Some(toml::Value::Array(cases)) = sweep.get("cases") {
-        for (i, c) in cases.iter().enumerate() {
-            let c = c
-                .as_table()
-                .with_context(|| format!("sweep.cases[{i}] must be a table"))?;
-            let name = c
-                .get("name")
-                .and_then(|n| n.as_str())
-                .with_context(|| format!("sweep.cases[{i}] needs a name"))?;
-            let f = c
-                .iter()
-                .filter(|(k, _)| *k != "name")
-                .map(|(k, v)| (k.clone(), v.clone()))
-                .collect();
-            combos.push((name.to_string(), f));
-        }
-    }
-    for (name, f) in combos {
-        let mut t = base.clone();
-        for (k, v) in &f {
-            set_path(&mut t, k, v.clone())?;
-        }
-        let loaded = LoadedScenario::from_text(path, toml::to_string(&t)?)
-            .map_err(|e: ScenarioError| anyhow::anyhow!("reading `{name}`: {e}"))?;
-        out.push(Reading {
-            name,
-            fields: f.iter().map(|(k, v)| (k.clone(), v.to_string())).collect(),
-            loaded,
-        });
-    }
-    Ok(out)
+    Ok(readings
+        .into_iter()
+        .map(|r| Reading {
+            name: r.name,
+            fields: r.fields,
+            loaded: r.loaded,
+        })
+        .collect())
 }
 
 /// Table 12 under one mapping.
