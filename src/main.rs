@@ -34,7 +34,7 @@ enum Command {
     /// Evaluate one CPG parameter vector on the biped.
     Evaluate(cli::evaluate::EvaluateArgs),
     /// Draw a trajectory written by `nepso evaluate`.
-    Render(cli::evaluate::RenderArgs),
+    Render(cli::render::RenderArgs),
     /// Add the robustness columns (R = 0.01, N = 20) to best-params.csv.
     Robustness(cli::robustness::RobustnessArgs),
     /// The robot-readings study: random-vector eq. 28 rate, short PSO, Table 12.
@@ -54,7 +54,7 @@ fn main() {
         Command::Scenarios(a) => cli::inspect::scenarios(a),
         Command::Check(a) => cli::inspect::check(a),
         Command::Evaluate(a) => cli::evaluate::evaluate(a),
-        Command::Render(a) => cli::evaluate::render(a),
+        Command::Render(a) => cli::render::render(a),
         Command::Robustness(a) => cli::robustness::robustness(a),
         Command::CpgStudy(a) => cli::cpg_study::cpg_study(a),
         Command::Report(a) => nepso::report::cli::report(a),

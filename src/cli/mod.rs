@@ -5,6 +5,7 @@ pub mod cpg_study;
 pub mod evaluate;
 pub mod inspect;
 pub mod merge;
+pub mod render;
 pub mod reproduce;
 pub mod robustness;
 pub mod run;

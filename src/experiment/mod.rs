@@ -17,6 +17,7 @@
 
 pub mod cpg_study;
 pub mod job;
+pub mod limits;
 pub mod merge;
 pub mod outputs;
 pub mod progress;

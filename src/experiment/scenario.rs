@@ -353,7 +353,7 @@ impl LoadedScenario {
                 }
             }
         }
-        Ok(())
+        super::limits::check(self)
     }
 }
 
