@@ -15,11 +15,13 @@
 //! The one exception is the wall-clock `mean_time_us` (empty with
 //! `--no-timing`).
 
+pub mod cpg_study;
 pub mod job;
 pub mod limits;
 pub mod merge;
 pub mod outputs;
 pub mod progress;
+pub mod robust_columns;
 pub mod runner;
 pub mod scenario;
 pub mod seeding;
