@@ -29,7 +29,8 @@
 //! assert_eq!(again.best_value(), s.best_value());
 //! ```
 
-use super::config::{build_solver, ConfigError, MethodConfig, SwarmOptions};
+use super::config::{build_solver, ConfigError, MethodConfig};
+use super::options::SwarmOptions;
 use super::problem::{Bounds, Direction, Evaluation};
 use super::solver::{Solver, SolverState};
 use crate::seed::SearchRng;
