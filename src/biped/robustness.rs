@@ -91,21 +91,15 @@ pub struct RobustnessSummary {
 impl RobustnessSummary {
     /// Summarise outcomes (NaN-free: failures carry the failure fitness).
     pub fn of(outcomes: &[Outcome]) -> Self {
-        let mut v: Vec<f64> = outcomes.iter().map(|o| o.value).collect();
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        let median = match n {
-            0 => f64::NAN,
-            _ if n % 2 == 1 => v[n / 2],
-            _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-        };
+        let v: Vec<f64> = outcomes.iter().map(|o| o.value).collect();
+        let d = crate::stats::Describe::of(&v);
         RobustnessSummary {
-            n,
+            n: d.n,
             eq28: outcomes.iter().filter(|o| o.tag == "eq28").count(),
             walks: outcomes.iter().filter(|o| walks(o)).count(),
-            min: v.first().copied().unwrap_or(f64::NAN),
-            median,
-            max: v.last().copied().unwrap_or(f64::NAN),
+            min: d.min,
+            median: d.median,
+            max: d.max,
         }
     }
 

@@ -39,22 +39,14 @@ pub struct SweepArgs {
     pub quiet: bool,
 }
 
-/// The `reading` column of the first `top` data rows of a `readings.csv`.
+/// The first `top` readings of an earlier `readings.csv` (ranked by fit
+/// there), plus `base`.
 fn top_readings(path: &Path, top: usize) -> Result<Vec<String>> {
-    let mut rdr =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let idx = rdr
-        .headers()?
-        .iter()
-        .position(|h| h == "reading")
-        .with_context(|| format!("{} has no `reading` column", path.display()))?;
     let mut names = vec!["base".to_string()];
-    for (line, rec) in rdr.records().enumerate() {
-        let rec = rec.with_context(|| format!("{}: row {}", path.display(), line + 2))?;
+    for name in crate::report::sweep::ranked_readings(path)? {
         if names.len() > top {
             break;
         }
-        let name = rec.get(idx).unwrap_or_default().to_string();
         if !names.contains(&name) {
             names.push(name);
         }

@@ -191,29 +191,19 @@ pub fn summarise(exp: &Experiment, records: &[RunRecord], timing: bool) -> Summa
         .enumerate()
         .map(|(mi, m)| {
             let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
-            let mut v: Vec<f64> = mine.iter().map(|r| final_best(r)).collect();
-            let n = v.len();
-            let mean = v.iter().sum::<f64>() / n as f64;
-            let std = (n > 1).then(|| {
-                (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
-            });
-            v.sort_by(f64::total_cmp);
-            let median = if n % 2 == 1 {
-                v[n / 2]
-            } else {
-                (v[n / 2 - 1] + v[n / 2]) / 2.0
-            };
+            let v: Vec<f64> = mine.iter().map(|r| final_best(r)).collect();
+            let d = crate::stats::Describe::of(&v);
             let pv = paper.and_then(|p| p.values.get(&m.name));
             SummaryRow {
                 method: m.name.clone(),
-                runs: n,
-                mean_best: mean,
-                std_best: std,
-                median_best: median,
-                min_best: v[0],
-                max_best: v[n - 1],
+                runs: d.n,
+                mean_best: d.mean,
+                std_best: d.std,
+                median_best: d.median,
+                min_best: d.min,
+                max_best: d.max,
                 mean_time_us: timing
-                    .then(|| mine.iter().map(|r| r.elapsed_us as f64).sum::<f64>() / n as f64),
+                    .then(|| mine.iter().map(|r| r.elapsed_us as f64).sum::<f64>() / d.n as f64),
                 paper_value: pv.and_then(|p| p.value),
                 paper_time_us: pv.and_then(|p| p.time_us),
             }

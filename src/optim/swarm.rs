@@ -51,14 +51,6 @@ pub enum Rule {
     },
 }
 
-/// The per-sweep choices of a synchronous step (not serialised: a
-/// synchronous step is one call).
-#[derive(Debug, Clone, Copy)]
-struct Plan {
-    /// NEPSO's K while eq. (18) is in force (kernel coefficients ready).
-    nepso_k: Option<usize>,
-}
-
 /// The per-sweep choices of the asynchronous update, fixed at particle 0
 /// and serialised so that a checkpoint taken mid-sweep resumes exactly.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -330,10 +322,10 @@ impl SwarmSolver {
         }
     }
 
-    /// What one sweep over the swarm uses: NEPSO's choice between eq. (18)
-    /// and eq. (17) (and the kernel coefficients in `scratch`, when eq. (18)
-    /// is in force), and the update of the rule.
-    fn plan(&self, s: &mut SwarmState, scratch: &mut Scratch) -> Plan {
+    /// NEPSO's choice for one sweep over the swarm: its K while eq. (18) is
+    /// in force (the kernel coefficients are then ready in `scratch`), `None`
+    /// for eq. (17) and for the other rules.
+    fn plan(&self, s: &mut SwarmState, scratch: &mut Scratch) -> Option<usize> {
         let o = &self.options;
         let mut nepso_k = None;
         if let (Rule::Nepso { k, .. }, Some(repo)) = (self.rule, &s.repository) {
@@ -346,7 +338,7 @@ impl SwarmSolver {
                 nepso_k = Some(k);
             }
         }
-        Plan { nepso_k }
+        nepso_k
     }
 
     /// The update of the rule (`eq18`: NEPSO's eq. (18) is in force).
@@ -460,18 +452,18 @@ impl SwarmSolver {
         let mut scratch = std::mem::take(&mut s.scratch);
         scratch.social.resize(s.dim, 0.0);
         scratch.sample.resize(s.dim, 0.0);
-        let plan = self.plan(s, &mut scratch);
+        let nepso_k = self.plan(s, &mut scratch);
         let mut ebest_valid = false;
         let mut social = std::mem::take(&mut scratch.social);
         for i in 0..s.n {
             // e_best: once per swarm (at particle 0) or for every particle.
-            if let Some(k) = plan.nepso_k {
+            if let Some(k) = nepso_k {
                 if i == 0 || self.options.e_best == EBest::PerParticle {
                     ebest_valid = self.draw_ebest(s, k, &mut scratch, rng);
                 }
             }
             let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
-            self.move_particle(s, i, plan.nepso_k.is_some(), ebest, &mut social, rng);
+            self.move_particle(s, i, nepso_k.is_some(), ebest, &mut social, rng);
         }
         scratch.social = social;
         s.scratch = scratch;
@@ -489,12 +481,12 @@ impl SwarmSolver {
         scratch.social.resize(s.dim, 0.0);
         scratch.sample.resize(s.dim, 0.0);
         if i == 0 {
-            let plan = self.plan(s, &mut scratch);
+            let nepso_k = self.plan(s, &mut scratch);
             let mut sweep = SweepPlan {
-                eq18_active: plan.nepso_k.is_some(),
+                eq18_active: nepso_k.is_some(),
                 ebest: None,
             };
-            if let (Some(k), EBest::PerSwarm) = (plan.nepso_k, self.options.e_best) {
+            if let (Some(k), EBest::PerSwarm) = (nepso_k, self.options.e_best) {
                 if self.draw_ebest(s, k, &mut scratch, rng) {
                     sweep.ebest = Some(scratch.ebest.clone());
                 }

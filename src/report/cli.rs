@@ -68,14 +68,8 @@ fn write_out(args: &ReportArgs, text: &str) -> Result<()> {
 /// The reading ranked first in a sweep folder's `readings.csv`.
 fn best_reading(dir: &std::path::Path) -> Result<String> {
     let p = dir.join("readings.csv");
-    let mut rdr = csv::Reader::from_path(&p).with_context(|| format!("reading {}", p.display()))?;
-    let idx = rdr
-        .headers()?
-        .iter()
-        .position(|h| h == "reading")
-        .with_context(|| format!("{}: no `reading` column", p.display()))?;
-    match rdr.records().next() {
-        Some(r) => Ok(r?.get(idx).unwrap_or_default().to_string()),
+    match super::sweep::ranked_readings(&p)?.into_iter().next() {
+        Some(r) => Ok(r),
         None => anyhow::bail!("{}: no readings", p.display()),
     }
 }

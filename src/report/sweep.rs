@@ -52,6 +52,15 @@ fn p_cell(s: &str) -> String {
     }
 }
 
+/// The reading names of a `readings.csv`, best fit first (its order).
+pub fn ranked_readings(path: &Path) -> Result<Vec<String>> {
+    let t = Table::load(path)?;
+    let c = t
+        .col("reading")
+        .with_context(|| path.display().to_string())?;
+    Ok(t.rows.into_iter().map(|mut r| r.swap_remove(c)).collect())
+}
+
 /// The Markdown of one sweep folder: the `top` best readings.
 pub fn sweep_markdown(dir: &Path, top: usize) -> Result<String> {
     let readings = Table::load(&dir.join("readings.csv"))?;

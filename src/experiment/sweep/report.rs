@@ -19,7 +19,6 @@
 use super::execute::SweepResults;
 use super::expand::value_text;
 use super::spec::{Claim, SweepSection};
-use crate::optim::Direction;
 use crate::stats::{paired, Describe, Paired};
 use anyhow::{bail, Result};
 use std::fmt::Write as _;
@@ -57,10 +56,6 @@ pub fn fit_score(pairs: &[(f64, f64)]) -> f64 {
         })
         .sum();
     (s / pairs.len() as f64).sqrt()
-}
-
-fn better(d: Direction, a: f64, b: f64) -> bool {
-    d.better(a, b)
 }
 
 /// Score every reading.
@@ -111,7 +106,7 @@ pub fn score(res: &SweepResults, spec: &SweepSection) -> Result<Vec<ReadingScore
                     };
                     let holds = others
                         .iter()
-                        .all(|&o| better(b.direction, mean(me), mean(o)));
+                        .all(|&o| b.direction.better(mean(me), mean(o)));
                     let p = others
                         .iter()
                         .map(|&o| paired(&per_base[bi][me], &per_base[bi][o]).p_wilcoxon)
