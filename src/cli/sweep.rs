@@ -34,6 +34,14 @@ pub struct SweepArgs {
     /// Write nothing but the readings' names (a dry run).
     #[arg(long)]
     pub list: bool,
+    /// Run (or list) only this reading; repeat for several. With
+    /// `--runs` it gives leaders more seeds of the same block.
+    #[arg(long = "reading", value_name = "NAME")]
+    pub readings: Vec<String>,
+    /// Folder sweeps: run nothing, only write the score table from the
+    /// runs already finished.
+    #[arg(long)]
+    pub score_only: bool,
     /// No progress lines.
     #[arg(long, short)]
     pub quiet: bool,
@@ -59,6 +67,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let sw = Sweep::load_with(&args.sweep, args.seed, args.runs)?;
     let only = match &args.confirm {
         Some(p) => Some(top_readings(p, args.top)?),
+        None if !args.readings.is_empty() => Some(args.readings.clone()),
         None => None,
     };
     if args.list {
@@ -76,6 +85,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         .unwrap_or_else(|| Path::new("results").join(&name));
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     crate::experiment::install_interrupt_handler();
+    if sw.spec.folders {
+        return folder_sweep(&sw, &out, only, args);
+    }
     let opts = SweepOptions {
         threads: args.threads,
         progress: !args.quiet,
@@ -118,5 +130,64 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             res.readings[ri].name
         );
     }
+    Ok(())
+}
+
+/// `nepso sweep` of a sweep with `folders = true`: every reading a scenario
+/// folder under `OUT/readings/`, round by round; then the score table.
+fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepArgs) -> Result<()> {
+    use crate::experiment::sweep::{folder_readings, run_folders, FolderOptions};
+    let readings = folder_readings(sw, out, only.as_deref())?;
+    std::fs::copy(&args.sweep, out.join("sweep.toml"))
+        .with_context(|| format!("copying {}", args.sweep.display()))?;
+    if !args.score_only {
+        let outcome = run_folders(
+            &readings,
+            &FolderOptions {
+                threads: args.threads,
+                progress: !args.quiet,
+                only: None,
+            },
+        )?;
+        if outcome.interrupted {
+            eprintln!(
+                "interrupted: {} of {} slices finished in {}; run the same command again to continue",
+                outcome.finished,
+                outcome.total,
+                out.display()
+            );
+        }
+    }
+    write_table11(sw, out, &readings)
+}
+
+/// The Table 11 score of the finished runs: `<out>.csv` (one row per
+/// reading and method, in rank order) and `<out>-power.csv`; the ranking
+/// as Markdown on stdout.
+fn write_table11(
+    sw: &Sweep,
+    out: &Path,
+    readings: &[crate::experiment::sweep::FolderReading],
+) -> Result<()> {
+    use crate::experiment::sweep::table11;
+    let mut scores = Vec::new();
+    for r in readings {
+        if let Some(s) = table11::score_reading(r, true)? {
+            scores.push(s);
+        }
+    }
+    let table = PathBuf::from(format!("{}.csv", out.display()));
+    crate::experiment::store::write_atomic(&table, table11::table_csv(&scores).as_bytes())?;
+    let power = PathBuf::from(format!("{}-power.csv", out.display()));
+    let seeds = sw.spec.runs.unwrap_or(1);
+    crate::experiment::store::write_atomic(&power, table11::power_csv(seeds).as_bytes())?;
+    print!("{}", table11::table_markdown(&scores));
+    eprintln!(
+        "{} of {} readings have finished runs -> {} and {}",
+        scores.len(),
+        readings.len(),
+        table.display(),
+        power.display()
+    );
     Ok(())
 }

@@ -8,6 +8,7 @@
 //! * [`nepso`]: the experience repository, kernel smoother (22), e_best (19–21);
 //! * [`cmaes`], [`random_search`]: baselines NOT from the paper;
 //! * [`options`]: the interpretation options (`[interpretation]`), pure data;
+//! * [`profile`]: the two named readings, `literal` and `paper-fit`;
 //! * [`session`]: one run as an object (ask/tell, errors instead of panics, bytes);
 //! * [`config`]: scenario-facing method parameters, validation, [`build_solver`].
 //!
@@ -39,6 +40,7 @@ pub mod float_serde;
 pub mod nepso;
 pub mod options;
 pub mod problem;
+pub mod profile;
 pub mod random_search;
 pub mod rules;
 pub mod session;
@@ -48,4 +50,5 @@ pub mod swarm;
 pub use config::{build_solver, Algorithm, ConfigError, MethodConfig};
 pub use options::SwarmOptions;
 pub use problem::{Bounds, BoundsError, Direction, Evaluation, Problem};
+pub use profile::Profile;
 pub use solver::{run_to_end, BestSoFar, InnerState, Progress, Solver, SolverState};

@@ -1,7 +1,14 @@
 //! Statistics of final best values: the description `summary.csv` prints,
 //! and the paired comparison of two methods run on the same seeds
 //! (`experiment.seeding = "paired"`): the mean difference, its standard
-//! error, and the two-sided Wilcoxon signed-rank p-value.
+//! error, and the two-sided Wilcoxon signed-rank p-value; two independent
+//! samples in [`two_sample`] (Fisher's exact test, Mann–Whitney U, power).
+
+pub mod two_sample;
+
+pub use two_sample::{
+    fisher_detectable_rate, fisher_exact_greater, fisher_power, mann_whitney_greater,
+};
 
 /// Mean, sample standard deviation, median, min and max of a sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

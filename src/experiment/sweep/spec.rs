@@ -111,6 +111,12 @@ pub struct SweepSection {
     /// The paper's qualitative claims, one column each in `readings.csv`.
     #[serde(default)]
     pub claims: Vec<Claim>,
+    /// Run each reading as a scenario folder of its own
+    /// (`OUT/readings/<name>/`, checkpointed after every generation, with
+    /// curves.csv), round by round, instead of in memory: for problems whose
+    /// runs take minutes (the biped). One base only. Default false.
+    #[serde(default)]
+    pub folders: bool,
 }
 
 fn yes() -> bool {

@@ -1,0 +1,245 @@
+//! Running every reading of a sweep as a scenario folder of its own, for
+//! problems whose runs take minutes (the biped's Table 10 search).
+//!
+//! [`run_sweep`](super::run_sweep) keeps only the final values in memory
+//! and saves progress in chunks of thousands of runs: right for the test
+//! functions, where a run takes a millisecond, useless when a run takes a
+//! minute. Here each reading is what `nepso run` of the scenario it
+//! describes would write (`OUT/readings/<name>/`: checkpoints after every
+//! generation, run records, and once complete `curves.csv`, `summary.csv`,
+//! `best-params.csv`, the best gaits), so a kill loses at most one
+//! generation per job and every number can be rechecked from its folder.
+//!
+//! Work is handed out in *rounds*: run 0 of every reading, then run 1, ...,
+//! so a screen stopped half-way has the same seeds for every reading.
+//! Worker threads take the next (round, reading) slice in that order; each
+//! slice runs on one thread, and slices of one reading never run at once.
+
+use super::expand::{ReadingSpec, Sweep};
+use crate::experiment::runner::{self, stop_requested, RunOptions, RunOutcome};
+use crate::experiment::scenario::ScenarioError;
+use crate::experiment::setup::Experiment;
+use crate::experiment::store::{self, OutDir, RunRecord};
+use crate::experiment::Selection;
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// How to run a folder sweep.
+#[derive(Debug, Clone, Default)]
+pub struct FolderOptions {
+    /// Slices run at once (`None`: all cores). Each slice runs on one thread.
+    pub threads: Option<usize>,
+    /// Print a line per finished slice, with the time left.
+    pub progress: bool,
+    /// Run only these readings (by name), in the sweep's order.
+    pub only: Option<Vec<String>>,
+}
+
+/// One reading of a folder sweep.
+pub struct FolderReading {
+    /// The reading.
+    pub spec: ReadingSpec,
+    /// Its folder.
+    pub dir: PathBuf,
+    /// Its scenario, ready to run.
+    pub exp: Experiment,
+}
+
+/// The folder of reading `name` under `out`: `/` in a value becomes `_`.
+pub fn reading_dir(out: &Path, name: &str) -> PathBuf {
+    out.join("readings").join(name.replace(['/', '\\'], "_"))
+}
+
+/// The readings of a one-base `sweep` (all, or those named in `only`),
+/// each with its folder under `out`.
+pub fn folder_readings(
+    sweep: &Sweep,
+    out: &Path,
+    only: Option<&[String]>,
+) -> Result<Vec<FolderReading>> {
+    if sweep.bases.len() != 1 {
+        return Err(ScenarioError {
+            file: sweep.path.clone(),
+            field: "sweep.bases".into(),
+            line: None,
+            message: format!(
+                "a sweep with `folders = true` runs one base scenario; this one has {}",
+                sweep.bases.len()
+            ),
+        }
+        .into());
+    }
+    let mut readings = sweep.readings()?;
+    if let Some(only) = only {
+        for name in only {
+            if !readings.iter().any(|r| &r.name == name) {
+                return Err(ScenarioError {
+                    file: sweep.path.clone(),
+                    field: "sweep".into(),
+                    line: None,
+                    message: format!("no reading of this sweep is named `{name}`"),
+                }
+                .into());
+            }
+        }
+        readings.retain(|r| only.contains(&r.name));
+    }
+    readings
+        .into_iter()
+        .map(|spec| {
+            let exp = Experiment::build(sweep.instantiate(&spec, 0)?)?;
+            Ok(FolderReading {
+                dir: reading_dir(out, &spec.name),
+                spec,
+                exp,
+            })
+        })
+        .collect()
+}
+
+/// What a folder sweep ended with.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FolderOutcome {
+    /// (round, reading) slices finished, this call and before.
+    pub finished: usize,
+    /// Slices in all.
+    pub total: usize,
+    /// Whether a stop (Ctrl-C) ended it early.
+    pub interrupted: bool,
+}
+
+/// The finished run records of a reading's folder, in job order (method,
+/// then run); jobs without a record are left out.
+pub fn finished_records(r: &FolderReading) -> Result<Vec<RunRecord>> {
+    let out = OutDir::new(&r.dir);
+    let mut v = Vec::new();
+    for job in r.exp.all_jobs() {
+        if let Some(rec) = store::load::<RunRecord>(&out.record_path(job))? {
+            if rec.scenario_hash == r.exp.hash {
+                v.push(rec);
+            }
+        }
+    }
+    Ok(v)
+}
+
+/// Whether run `run` of every method of `r` has a record.
+fn slice_done(r: &FolderReading, run: usize) -> bool {
+    let out = OutDir::new(&r.dir);
+    (0..r.exp.scenario().methods.len()).all(|m| {
+        out.record_path(crate::experiment::Job { method: m, run })
+            .exists()
+    })
+}
+
+/// Run every (round, reading) slice not yet finished, round by round.
+pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<FolderOutcome> {
+    let rounds = readings
+        .iter()
+        .map(|r| r.exp.scenario().experiment.runs)
+        .max()
+        .unwrap_or(0);
+    let slices: Vec<(usize, usize)> = (0..rounds)
+        .flat_map(|run| {
+            readings
+                .iter()
+                .enumerate()
+                .filter(move |(_, r)| run < r.exp.scenario().experiment.runs)
+                .map(move |(i, _)| (run, i))
+        })
+        .collect();
+    let total = slices.len();
+    let pending: Vec<(usize, usize)> = slices
+        .iter()
+        .copied()
+        .filter(|&(run, i)| !slice_done(&readings[i], run))
+        .collect();
+    let already = total - pending.len();
+    let threads = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, pending.len().max(1));
+    if opts.progress {
+        eprintln!(
+            "sweep: {} readings, {total} (round, reading) slices, {already} already finished, \
+             {} to run on {threads} thread(s)",
+            readings.len(),
+            pending.len()
+        );
+    }
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(already);
+    let busy: Vec<Mutex<()>> = readings.iter().map(|_| Mutex::new(())).collect();
+    let t0 = Instant::now();
+    let spent = Mutex::new(Duration::ZERO);
+    let errors: Mutex<Vec<anyhow::Error>> = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                if stop_requested() || !errors.lock().expect("errors lock").is_empty() {
+                    return;
+                }
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&(run, i)) = pending.get(k) else {
+                    return;
+                };
+                let r = &readings[i];
+                let _guard = busy[i].lock().expect("reading lock");
+                let t = Instant::now();
+                let opts_run = RunOptions {
+                    out: r.dir.clone(),
+                    threads: Some(1),
+                    resume: true,
+                    force: false,
+                    selection: Selection::Runs {
+                        start: run,
+                        end: run + 1,
+                    },
+                    quiet: true,
+                    timing: true,
+                    checkpoint_interval: Duration::ZERO,
+                    generation_delay: None,
+                };
+                match runner::run(&r.exp, &opts_run)
+                    .with_context(|| format!("reading `{}`, run {run}", r.spec.name))
+                {
+                    Ok(RunOutcome::Interrupted { .. }) => return,
+                    Ok(_) if stop_requested() => return,
+                    Ok(_) => {}
+                    Err(e) => {
+                        errors.lock().expect("errors lock").push(e);
+                        return;
+                    }
+                }
+                let dt = t.elapsed();
+                let done = finished.fetch_add(1, Ordering::SeqCst) + 1;
+                let mut sp = spent.lock().expect("time lock");
+                *sp += dt;
+                if opts.progress {
+                    let new = done - already;
+                    let left = (total - done) as f64 * sp.as_secs_f64() / new as f64
+                        / threads as f64;
+                    eprintln!(
+                        "sweep: [{done}/{total}] run {run} of `{}` in {:.0} s; {:.1} h elapsed, about {:.1} h left",
+                        r.spec.name,
+                        dt.as_secs_f64(),
+                        t0.elapsed().as_secs_f64() / 3600.0,
+                        left / 3600.0
+                    );
+                }
+            });
+        }
+    });
+    if let Some(e) = errors.into_inner().expect("errors lock").into_iter().next() {
+        return Err(e);
+    }
+    let finished = finished.into_inner();
+    Ok(FolderOutcome {
+        finished,
+        total,
+        interrupted: finished < total,
+    })
+}

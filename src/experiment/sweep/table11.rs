@@ -1,0 +1,488 @@
+//! The Table 11 score of a folder sweep of the biped (issue 14; the score
+//! was fixed before the runs in docs/study-cpg.md, "Table 11 by its own
+//! protocol"):
+//!
+//! * `shape` = NEPSO's fraction of runs whose final best is in eq. 28 (its
+//!   branch tag) minus the largest such fraction among the other methods
+//!   (Table 11: 1 − 0 = 1);
+//! * `baselines_under_eq27` = how many of the other methods have their
+//!   median run(s) in eq. 27 (Table 11: 4);
+//! * `table11_fit` = RMS of log10(median) − log10(paper) over the methods
+//!   with a paper value, a median below [`FIT_FLOOR`] counted as that floor;
+//! * ranking: shape, then baselines_under_eq27 (both higher first), then
+//!   table11_fit (lower first).
+//!
+//! Only the runs finished for *every* method of a reading are used, so the
+//! methods of a row are compared on the same seeds; the `seeds` column says
+//! how many. Per method row it also gives the one-sided Fisher exact test
+//! of NEPSO's eq. 28 count against that method's and the one-sided
+//! Mann–Whitney test of NEPSO's final values against that method's.
+
+use super::folders::{finished_records, FolderReading};
+use crate::experiment::store::RunRecord;
+use crate::optim::{Algorithm, Profile};
+use crate::stats::{fisher_detectable_rate, fisher_exact_greater, mann_whitney_greater, Describe};
+use anyhow::Result;
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+/// Medians below this count as this in `table11_fit` (eq. 27 is negative
+/// for a robot that falls backwards; log10 needs a positive number).
+pub const FIT_FLOOR: f64 = 0.01;
+
+/// One run as the score sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunEnd {
+    /// The final best value.
+    pub value: f64,
+    /// Whether that best was scored by eq. 28.
+    pub eq28: bool,
+    /// The first generation whose best-so-far was in eq. 28, if any.
+    pub first_eq28: Option<usize>,
+}
+
+impl RunEnd {
+    /// From a run record (a run with no best counts as NaN, eq. 27).
+    pub fn of(r: &RunRecord) -> Self {
+        let eq28 = |b: Option<&str>| b == Some("eq28");
+        RunEnd {
+            value: r.best.as_ref().map_or(f64::NAN, |b| b.evaluation.value),
+            eq28: eq28(r.best.as_ref().and_then(|b| b.evaluation.tag.as_deref())),
+            first_eq28: r
+                .curve
+                .iter()
+                .find(|c| eq28(c.branch.as_deref()))
+                .map(|c| c.generation),
+        }
+    }
+}
+
+/// One method of one reading.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MethodScore {
+    /// Its label.
+    pub method: String,
+    /// Whether it is NEPSO (the method the claim is about).
+    pub is_nepso: bool,
+    /// The runs, in run order.
+    pub runs: Vec<RunEnd>,
+    /// The paper's value (Table 11), if given.
+    pub paper: Option<f64>,
+    /// torso_x and S_max of the best run's best vector, replayed.
+    pub best_gait: Option<(f64, f64)>,
+}
+
+impl MethodScore {
+    /// Runs whose final best is in eq. 28.
+    pub fn eq28_runs(&self) -> usize {
+        self.runs.iter().filter(|r| r.eq28).count()
+    }
+    /// Fraction of runs in eq. 28 (NaN without runs).
+    pub fn eq28_rate(&self) -> f64 {
+        self.eq28_runs() as f64 / self.runs.len() as f64
+    }
+    /// The final values.
+    pub fn finals(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.value).collect()
+    }
+    /// Whether every median run (the middle one, or both middle ones for
+    /// an even count, runs sorted by final value) is in eq. 27.
+    pub fn median_under_eq27(&self) -> bool {
+        let n = self.runs.len();
+        if n == 0 {
+            return false;
+        }
+        let mut v = self.runs.clone();
+        v.sort_by(|a, b| a.value.total_cmp(&b.value));
+        let mid: &[RunEnd] = if n % 2 == 1 {
+            &v[n / 2..=n / 2]
+        } else {
+            &v[n / 2 - 1..=n / 2]
+        };
+        mid.iter().all(|r| !r.eq28)
+    }
+    /// The median of the generations of first eq. 28, over the runs that
+    /// reached it.
+    pub fn first_eq28_median(&self) -> Option<f64> {
+        let g: Vec<f64> = self
+            .runs
+            .iter()
+            .filter_map(|r| r.first_eq28.map(|g| g as f64))
+            .collect();
+        (!g.is_empty()).then(|| Describe::of(&g).median)
+    }
+}
+
+/// The score of one reading.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadingScore {
+    /// The reading's name.
+    pub reading: String,
+    /// Its overrides, `key=value` joined by `;`.
+    pub fields: String,
+    /// The optimiser reading: `literal`, `paper-fit` or `custom`.
+    pub profile: String,
+    /// Its methods, in scenario order.
+    pub methods: Vec<MethodScore>,
+}
+
+impl ReadingScore {
+    /// Seeds compared (the same for every method).
+    pub fn seeds(&self) -> usize {
+        self.methods.first().map_or(0, |m| m.runs.len())
+    }
+    fn nepso(&self) -> Option<&MethodScore> {
+        self.methods.iter().find(|m| m.is_nepso)
+    }
+    /// NEPSO's eq. 28 rate minus the largest other one.
+    pub fn shape(&self) -> f64 {
+        let Some(n) = self.nepso() else {
+            return f64::NAN;
+        };
+        let best_other = self
+            .methods
+            .iter()
+            .filter(|m| !m.is_nepso)
+            .map(MethodScore::eq28_rate)
+            .fold(f64::NEG_INFINITY, f64::max);
+        n.eq28_rate() - best_other
+    }
+    /// How many of the other methods have their median run(s) in eq. 27.
+    pub fn baselines_under_eq27(&self) -> usize {
+        self.methods
+            .iter()
+            .filter(|m| !m.is_nepso && m.median_under_eq27())
+            .count()
+    }
+    /// RMS log10 error of the medians against the paper's values.
+    pub fn table11_fit(&self) -> f64 {
+        let errs: Vec<f64> = self
+            .methods
+            .iter()
+            .filter_map(|m| {
+                let p = m.paper?;
+                let med = Describe::of(&m.finals()).median.max(FIT_FLOOR);
+                Some(med.log10() - p.log10())
+            })
+            .collect();
+        (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt()
+    }
+    /// Fisher's one-sided p of NEPSO's eq. 28 count against `m`'s.
+    pub fn fisher_p(&self, m: &MethodScore) -> Option<f64> {
+        let n = self.nepso()?;
+        (!m.is_nepso && !m.runs.is_empty()).then(|| {
+            fisher_exact_greater(
+                n.eq28_runs() as u64,
+                n.runs.len() as u64,
+                m.eq28_runs() as u64,
+                m.runs.len() as u64,
+            )
+        })
+    }
+    /// The one-sided Mann–Whitney p of NEPSO's final values against `m`'s.
+    pub fn mannwhitney_p(&self, m: &MethodScore) -> Option<f64> {
+        let n = self.nepso()?;
+        (!m.is_nepso && !m.runs.is_empty())
+            .then(|| mann_whitney_greater(&n.finals(), &m.finals()).1)
+    }
+}
+
+/// Order readings: shape, then baselines_under_eq27 (higher first), then
+/// table11_fit (lower first), then name. Returns indices into `scores`.
+pub fn ranking(scores: &[ReadingScore]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..scores.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (x, y) = (&scores[a], &scores[b]);
+        y.shape()
+            .total_cmp(&x.shape())
+            .then(y.baselines_under_eq27().cmp(&x.baselines_under_eq27()))
+            .then(x.table11_fit().total_cmp(&y.table11_fit()))
+            .then(x.reading.cmp(&y.reading))
+    });
+    order
+}
+
+/// The score of a reading from its folder: the runs finished for every
+/// method; with `replay`, the best gait of each method is replayed for its
+/// torso_x and S_max (one episode per method). `None` before any run of
+/// every method has finished.
+pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingScore>> {
+    let s = r.exp.scenario();
+    let records = finished_records(r)?;
+    let n_methods = s.methods.len();
+    // The runs every method has finished.
+    let runs: BTreeSet<usize> = (0..s.experiment.runs)
+        .filter(|&run| {
+            (0..n_methods).all(|m| {
+                records
+                    .iter()
+                    .any(|rec| rec.method_index == m && rec.run == run)
+            })
+        })
+        .collect();
+    if runs.is_empty() {
+        return Ok(None);
+    }
+    let paper = |label: &str| {
+        s.paper
+            .as_ref()
+            .and_then(|p| p.values.get(label))
+            .and_then(|v| v.value)
+    };
+    let mut methods = Vec::with_capacity(n_methods);
+    for (mi, m) in s.methods.iter().enumerate() {
+        let recs: Vec<&RunRecord> = records
+            .iter()
+            .filter(|rec| rec.method_index == mi && runs.contains(&rec.run))
+            .collect();
+        let best_gait = match (replay, r.exp.problem.biped()) {
+            (true, Some(b)) => recs
+                .iter()
+                .filter_map(|rec| rec.best.as_ref())
+                .max_by(|a, b| a.evaluation.value.total_cmp(&b.evaluation.value))
+                .and_then(|best| b.nominal_outcome(&best.position).measurements)
+                .map(|ms| (ms.torso_x, ms.s_max)),
+            _ => None,
+        };
+        methods.push(MethodScore {
+            method: m.name.clone(),
+            is_nepso: m.algorithm == Algorithm::Nepso,
+            runs: recs.iter().map(|rec| RunEnd::of(rec)).collect(),
+            paper: paper(&m.name),
+            best_gait,
+        });
+    }
+    let fields = r
+        .spec
+        .fields()
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(";");
+    let profile = Profile::identify(&s.interpretation).map_or("custom", Profile::name);
+    Ok(Some(ReadingScore {
+        reading: r.spec.name.clone(),
+        fields,
+        profile: profile.to_string(),
+        methods,
+    }))
+}
+
+fn num(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else {
+        v.to_string()
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(num).unwrap_or_default()
+}
+
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The score table: one row per (reading, method), readings in rank order.
+pub fn table_csv(scores: &[ReadingScore]) -> String {
+    let mut s = String::from(
+        "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,max_final,\
+         first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,mannwhitney_p,\
+         shape,baselines_under_eq27,table11_fit\n",
+    );
+    for (rank, &i) in ranking(scores).iter().enumerate() {
+        let r = &scores[i];
+        for m in &r.methods {
+            let d = Describe::of(&m.finals());
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                rank + 1,
+                field(&r.reading),
+                field(&r.fields),
+                r.profile,
+                field(&m.method),
+                m.runs.len(),
+                m.eq28_runs(),
+                num(d.median),
+                num(d.mean),
+                num(d.min),
+                num(d.max),
+                opt(m.first_eq28_median()),
+                opt(m.best_gait.map(|g| g.0)),
+                opt(m.best_gait.map(|g| g.1)),
+                opt(m.paper),
+                opt(r.fisher_p(m)),
+                opt(r.mannwhitney_p(m)),
+                num(r.shape()),
+                r.baselines_under_eq27(),
+                num(r.table11_fit()),
+            );
+        }
+    }
+    s
+}
+
+/// The readings in rank order as a Markdown table: eq. 28 counts per
+/// method (NEPSO first), medians, and the three scores.
+pub fn table_markdown(scores: &[ReadingScore]) -> String {
+    let mut s = String::new();
+    let Some(first) = scores.first() else {
+        return s;
+    };
+    let labels: Vec<&str> = first.methods.iter().map(|m| m.method.as_str()).collect();
+    let _ = write!(s, "| rank | reading | seeds |");
+    for l in &labels {
+        let _ = write!(s, " {l}: eq. 28, median |");
+    }
+    let _ = writeln!(s, " shape | PSOs under eq. 27 | table11_fit |");
+    let _ = write!(s, "|---|---|---|");
+    for _ in &labels {
+        let _ = write!(s, "---|");
+    }
+    let _ = writeln!(s, "---|---|---|");
+    for (rank, &i) in ranking(scores).iter().enumerate() {
+        let r = &scores[i];
+        let _ = write!(s, "| {} | {} | {} |", rank + 1, r.reading, r.seeds());
+        for m in &r.methods {
+            let d = Describe::of(&m.finals());
+            let _ = write!(s, " {}/{}, {:.2} |", m.eq28_runs(), m.runs.len(), d.median);
+        }
+        let _ = writeln!(
+            s,
+            " {:+.2} | {} | {:.3} |",
+            r.shape(),
+            r.baselines_under_eq27(),
+            r.table11_fit()
+        );
+    }
+    s
+}
+
+/// The power of `n` against `n` seeds: per PSO eq. 28 rate `p0`, the
+/// smallest NEPSO rate detected by the one-sided Fisher test at p < 0.05
+/// with probability 0.8, as CSV (`seeds,p0,p1_detectable,difference`).
+pub fn power_csv(n: usize) -> String {
+    let mut s = String::from("seeds,p0,p1_detectable,difference\n");
+    for k in 0..=10 {
+        let p0 = f64::from(k) / 20.0;
+        let p1 = fisher_detectable_rate(n as u64, n as u64, p0, 0.05, 0.8);
+        let _ = writeln!(
+            s,
+            "{n},{p0},{},{}",
+            opt(p1),
+            opt(p1.map(|p| ((p - p0) * 1000.0).round() / 1000.0))
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(value: f64, eq28: bool) -> RunEnd {
+        RunEnd {
+            value,
+            eq28,
+            first_eq28: eq28.then_some(7),
+        }
+    }
+
+    fn method(name: &str, nepso: bool, runs: Vec<RunEnd>, paper: f64) -> MethodScore {
+        MethodScore {
+            method: name.into(),
+            is_nepso: nepso,
+            runs,
+            paper: Some(paper),
+            best_gait: None,
+        }
+    }
+
+    /// A made-up reading: NEPSO 2 of 2 in eq. 28; canonical 1 of 2;
+    /// variant 3 none.
+    fn reading() -> ReadingScore {
+        ReadingScore {
+            reading: "r".into(),
+            fields: "biped.control.kv=1".into(),
+            profile: "literal".into(),
+            methods: vec![
+                method("C", false, vec![run(3.0, false), run(25.0, true)], 3.0),
+                method("V3", false, vec![run(5.0, false), run(6.0, false)], 6.0),
+                method("N", true, vec![run(30.0, true), run(50.0, true)], 40.0),
+            ],
+        }
+    }
+
+    #[test]
+    fn scores_by_hand() {
+        let r = reading();
+        assert_eq!(r.seeds(), 2);
+        // 1 - max(0.5, 0).
+        assert_eq!(r.shape(), 0.5);
+        // C's two median runs are 3 (eq27) and 25 (eq28): not all eq27.
+        // V3's are 5 and 6, both eq27: counted.
+        assert_eq!(r.baselines_under_eq27(), 1);
+        // medians 14, 5.5, 40 against 3, 6, 40.
+        let e = [
+            (14.0f64.log10() - 3.0f64.log10()),
+            (5.5f64.log10() - 6.0f64.log10()),
+            0.0,
+        ];
+        let want = ((e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) / 3.0).sqrt();
+        assert!((r.table11_fit() - want).abs() < 1e-15);
+        // Fisher: 2 of 2 against 0 of 2 = C(2,2)/C(4,2) = 1/6.
+        let v3 = &r.methods[1];
+        assert!((r.fisher_p(v3).unwrap() - 1.0 / 6.0).abs() < 1e-15);
+        assert!((r.mannwhitney_p(v3).unwrap() - 1.0 / 6.0).abs() < 1e-15);
+        assert_eq!(r.fisher_p(&r.methods[2]), None);
+        assert_eq!(r.methods[2].first_eq28_median(), Some(7.0));
+        assert_eq!(r.methods[1].first_eq28_median(), None);
+    }
+
+    #[test]
+    fn a_negative_median_is_floored_and_odd_medians_use_the_middle_run() {
+        let mut r = reading();
+        r.methods[1].runs = vec![run(-2.0, false), run(-1.0, false), run(30.0, true)];
+        assert!(r.methods[1].median_under_eq27());
+        let fit = r.table11_fit();
+        assert!(fit.is_finite());
+        // The middle run in eq. 28: not under eq. 27.
+        r.methods[1].runs = vec![run(-2.0, false), run(21.0, true), run(30.0, true)];
+        assert!(!r.methods[1].median_under_eq27());
+    }
+
+    #[test]
+    fn ranking_follows_shape_then_baselines_then_fit() {
+        let a = reading();
+        let mut b = reading();
+        b.reading = "b".into();
+        // b: NEPSO 1 of 2: shape 0.
+        b.methods[2].runs[0] = run(3.0, false);
+        let mut c = reading();
+        c.reading = "c".into();
+        // c: same shape as a, canonical's median runs both eq27: 2 baselines.
+        c.methods[0].runs = vec![run(3.0, false), run(4.0, false)];
+        let scores = vec![a, b, c];
+        // c has shape 1 (no PSO reached eq. 28) and is first.
+        assert_eq!(ranking(&scores), vec![2, 0, 1]);
+        let csv = table_csv(&scores);
+        let first_row = csv.lines().nth(1).unwrap();
+        assert!(first_row.starts_with("1,c,biped.control.kv=1,literal,C,2,0,"));
+        assert_eq!(csv.lines().count(), 1 + 3 * 3);
+    }
+
+    #[test]
+    fn power_table_starts_at_the_hand_value() {
+        let csv = power_csv(20);
+        let row = csv.lines().nth(1).unwrap();
+        let p1: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
+        // Against p0 = 0 the test needs 5 of 20: P(Bin(20, p1) >= 5) >= 0.8.
+        assert!(p1 > 0.3 && p1 < 0.4, "{p1}");
+    }
+}
