@@ -42,6 +42,16 @@ pub struct SweepArgs {
     /// runs already finished.
     #[arg(long)]
     pub score_only: bool,
+    /// Folder sweeps (the Table 11 screen): print the next stage's
+    /// `[[sweep.cases]]` (the 10 best single readings under the paper-fit
+    /// optimiser reading, the pairs of the 5 best) from the finished runs'
+    /// ranking, then stop.
+    #[arg(long)]
+    pub next_stage: bool,
+    /// Folder sweeps: print what is left and how long it should take
+    /// (from the slices already finished), then stop.
+    #[arg(long)]
+    pub estimate: bool,
     /// No progress lines.
     #[arg(long, short)]
     pub quiet: bool,
@@ -138,6 +148,21 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
 fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepArgs) -> Result<()> {
     use crate::experiment::sweep::{folder_readings, run_folders, FolderOptions};
     let readings = folder_readings(sw, out, only.as_deref())?;
+    if args.estimate {
+        println!("{}", crate::experiment::sweep::estimate(&readings)?);
+        return Ok(());
+    }
+    if args.next_stage {
+        use crate::experiment::sweep::table11;
+        let mut scores = Vec::new();
+        for r in &readings {
+            if let Some(s) = table11::score_reading(r, false)? {
+                scores.push(s);
+            }
+        }
+        print!("{}", table11::next_stage_cases(&readings, &scores, 10, 5));
+        return Ok(());
+    }
     std::fs::copy(&args.sweep, out.join("sweep.toml"))
         .with_context(|| format!("copying {}", args.sweep.display()))?;
     if !args.score_only {

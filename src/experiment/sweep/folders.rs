@@ -135,14 +135,14 @@ fn slice_done(r: &FolderReading, run: usize) -> bool {
     })
 }
 
-/// Run every (round, reading) slice not yet finished, round by round.
-pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<FolderOutcome> {
+/// Every (round, reading) slice, round by round: (run, reading index).
+fn all_slices(readings: &[FolderReading]) -> Vec<(usize, usize)> {
     let rounds = readings
         .iter()
         .map(|r| r.exp.scenario().experiment.runs)
         .max()
         .unwrap_or(0);
-    let slices: Vec<(usize, usize)> = (0..rounds)
+    (0..rounds)
         .flat_map(|run| {
             readings
                 .iter()
@@ -150,7 +150,81 @@ pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<F
                 .filter(move |(_, r)| run < r.exp.scenario().experiment.runs)
                 .map(move |(i, _)| (run, i))
         })
-        .collect();
+        .collect()
+}
+
+/// What is left of a folder sweep, and how long it should take.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// Slices in all.
+    pub total: usize,
+    /// Slices finished.
+    pub finished: usize,
+    /// The mean search time of a finished slice (s, all its methods, from
+    /// the run records' `elapsed_us`); `None` before the first one.
+    pub mean_slice_s: Option<f64>,
+    /// The time the pending slices should take on one thread (s): each at
+    /// its own reading's mean where the reading has finished slices, else
+    /// at the mean of all finished slices.
+    pub pending_s: Option<f64>,
+}
+
+/// Estimate the remaining work of `readings` from the times of the slices
+/// already finished (the first slices of a screen make the estimate).
+pub fn estimate(readings: &[FolderReading]) -> Result<Estimate> {
+    let slices = all_slices(readings);
+    let mut per_reading: Vec<Vec<f64>> = vec![Vec::new(); readings.len()];
+    for (i, r) in readings.iter().enumerate() {
+        let recs = finished_records(r)?;
+        for run in 0..r.exp.scenario().experiment.runs {
+            if slice_done(r, run) {
+                let us: u64 = recs
+                    .iter()
+                    .filter(|x| x.run == run)
+                    .map(|x| x.elapsed_us)
+                    .sum();
+                per_reading[i].push(us as f64 * 1e-6);
+            }
+        }
+    }
+    let all: Vec<f64> = per_reading.iter().flatten().copied().collect();
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let mean_slice_s = mean(&all);
+    let pending_s = mean_slice_s.map(|m| {
+        slices
+            .iter()
+            .filter(|&&(run, i)| !slice_done(&readings[i], run))
+            .map(|&(_, i)| mean(&per_reading[i]).unwrap_or(m))
+            .sum()
+    });
+    Ok(Estimate {
+        total: slices.len(),
+        finished: all.len(),
+        mean_slice_s,
+        pending_s,
+    })
+}
+
+impl std::fmt::Display for Estimate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} of {} slices finished", self.finished, self.total)?;
+        match (self.mean_slice_s, self.pending_s) {
+            (Some(m), Some(p)) => write!(
+                f,
+                "; a slice took {m:.0} s of search time on average; the {} left need about \
+                 {:.1} h on one thread ({:.1} h on two)",
+                self.total - self.finished,
+                p / 3600.0,
+                p / 7200.0
+            ),
+            _ => write!(f, "; no estimate before the first slice has finished"),
+        }
+    }
+}
+
+/// Run every (round, reading) slice not yet finished, round by round.
+pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<FolderOutcome> {
+    let slices = all_slices(readings);
     let total = slices.len();
     let pending: Vec<(usize, usize)> = slices
         .iter()
@@ -169,6 +243,7 @@ pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<F
             readings.len(),
             pending.len()
         );
+        eprintln!("sweep: estimate: {}", estimate(readings)?);
     }
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(already);

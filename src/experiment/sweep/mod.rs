@@ -38,5 +38,7 @@ pub mod table11;
 
 pub use execute::{run_one, run_sweep, BaseInfo, SweepOptions, SweepResults};
 pub use expand::{expand_file, value_text, Reading, ReadingSpec, Sweep, MAX_READINGS};
-pub use folders::{folder_readings, run_folders, FolderOptions, FolderOutcome, FolderReading};
+pub use folders::{
+    estimate, folder_readings, run_folders, Estimate, FolderOptions, FolderOutcome, FolderReading,
+};
 pub use spec::{Claim, SweepMode, SweepSection};
