@@ -196,6 +196,35 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
     let readings = folder_readings(&sw, &out, None).unwrap();
     let again = run_folders(&readings, &FolderOptions::default()).unwrap();
     assert_eq!((again.finished, again.total), (4, 4));
+    // A third seed of the same block for one reading keeps its first two
+    // runs (re-stamped) and equals a 3-run screen of that reading.
+    let grow = |dir: &Path| {
+        let path = dir.join("tiny.toml");
+        let sw = Sweep::load_with(&path, None, Some(3)).unwrap();
+        let only = vec!["base".to_string()];
+        let readings = folder_readings(&sw, &dir.join("out"), Some(&only)).unwrap();
+        let o = run_folders(&readings, &FolderOptions::default()).unwrap();
+        (o, readings)
+    };
+    let (o, readings) = grow(a.path());
+    assert_eq!((o.finished, o.total), (3, 3));
+    let grown = std::fs::read_to_string(readings[0].dir.join("curves.csv")).unwrap();
+    let fresh = tempfile::tempdir().unwrap();
+    std::fs::write(fresh.path().join("tiny.toml"), TINY).unwrap();
+    let (o, readings) = grow(fresh.path());
+    assert_eq!((o.finished, o.total), (3, 3));
+    assert_eq!(
+        grown,
+        std::fs::read_to_string(readings[0].dir.join("curves.csv")).unwrap()
+    );
+    assert!(grown.starts_with(
+        &std::fs::read_to_string(b.path().join("out/readings/base/curves.csv"))
+            .unwrap()
+            .lines()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join("\n")
+    ));
 }
 
 #[test]

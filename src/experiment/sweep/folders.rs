@@ -91,11 +91,84 @@ pub fn folder_readings(
         .into_iter()
         .map(|spec| {
             let exp = Experiment::build(sweep.instantiate(&spec, 0)?)?;
-            Ok(FolderReading {
-                dir: reading_dir(out, &spec.name),
-                spec,
-                exp,
-            })
+            let dir = reading_dir(out, &spec.name);
+            adopt_other_run_count(&dir, &exp)?;
+            Ok(FolderReading { dir, spec, exp })
+        })
+        .collect()
+}
+
+/// A reading's folder that holds the same scenario with another number of
+/// runs (`--runs` gives a leader more seeds of the same block): run r
+/// depends only on the seed, the method and r (`seeding::start_job`), so
+/// the records and checkpoints of the runs that are still wanted are
+/// re-stamped with this scenario's hash, the others removed, and the
+/// outputs of the old run count deleted (they are rewritten when the new
+/// count is complete). Any other difference is left for
+/// [`OutDir::prepare`] to refuse.
+fn adopt_other_run_count(dir: &Path, exp: &Experiment) -> Result<()> {
+    let out = OutDir::new(dir);
+    let Some(stored) = out.stored_hash()? else {
+        return Ok(());
+    };
+    if stored == exp.hash {
+        return Ok(());
+    }
+    let text = std::fs::read_to_string(out.scenario_path())
+        .with_context(|| format!("reading {}", out.scenario_path().display()))?;
+    let old = crate::experiment::LoadedScenario::from_text(&out.scenario_path(), text)?;
+    let mut same = old.scenario.clone();
+    let runs = exp.scenario().experiment.runs;
+    same.experiment.runs = runs;
+    if same != *exp.scenario() || old.content_hash() != stored {
+        return Ok(());
+    }
+    for job in old_jobs(&old.scenario) {
+        let (rec, ck) = (out.record_path(job), out.checkpoint_path(job));
+        if job.run >= runs {
+            for p in [rec, ck] {
+                if p.exists() {
+                    std::fs::remove_file(&p)
+                        .with_context(|| format!("removing {}", p.display()))?;
+                }
+            }
+            continue;
+        }
+        if let Some(mut r) = store::load::<RunRecord>(&rec)? {
+            r.scenario_hash = exp.hash.clone();
+            store::save(&rec, &r)?;
+        }
+        if let Some(mut c) = store::load::<store::Checkpoint>(&ck)? {
+            c.scenario_hash = exp.hash.clone();
+            store::save(&ck, &c)?;
+        }
+    }
+    for f in [
+        "curves.csv",
+        "summary.csv",
+        "best-params.csv",
+        "convergence.svg",
+        "convergence.png",
+    ] {
+        let p = dir.join(f);
+        if p.exists() {
+            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    let gaits = dir.join("gaits");
+    if gaits.exists() {
+        std::fs::remove_dir_all(&gaits).with_context(|| format!("removing {}", gaits.display()))?;
+    }
+    // Text first, hash last, as `OutDir::prepare` writes them.
+    store::write_atomic(&out.scenario_path(), exp.loaded.text.as_bytes())?;
+    store::write_atomic(&out.hash_path(), format!("{}\n", exp.hash).as_bytes())
+}
+
+/// Every (method, run) job of a scenario.
+fn old_jobs(s: &crate::experiment::Scenario) -> Vec<crate::experiment::Job> {
+    (0..s.methods.len())
+        .flat_map(|m| {
+            (0..s.experiment.runs).map(move |r| crate::experiment::Job { method: m, run: r })
         })
         .collect()
 }
