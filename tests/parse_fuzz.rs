@@ -221,7 +221,8 @@ const INVALID: &[(&str, &str, &str)] = &[
     ("k = 2", "k = 1000000000", "methods[0].k"),
     ("m = 10", "m = 1000000000", "methods[0].m"),
     ("c1 = 1.7", "c1 = \"x\"", "methods[1].c1"),
-    ("c1 = 1.7\n", "", "methods[1].c1"),
+    // Left out, c1 is Table 5's 1.7 (VALID); there but not finite, an error.
+    ("c1 = 1.7", "c1 = nan", "methods[1].c1"),
     ("name = \"b\"", "name = \"a\"", "methods[1].name"),
     (
         "algorithm = \"nepso\"",
@@ -243,6 +244,8 @@ const VALID: &[(&str, &str)] = &[
     ("k = 2", "k = 100"),
     ("seed = 1", "seed = 9223372036854775807"),
     ("name = \"fuzz\"", "name = \"quick/fuzz-1.2\""),
+    // A method parameter left out takes Table 5's value.
+    ("c1 = 1.7\n", ""),
 ];
 
 const BIPED: &str = "[experiment]

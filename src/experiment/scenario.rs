@@ -4,24 +4,34 @@
 //! [experiment]            # name, seed, runs, optional timing/description
 //! [problem]               # kind = "function" (function, dimension) or "biped"
 //! [biped]                 # only with kind = "biped": nepso::biped::BipedConfig
-//! [interpretation]        # nepso::optim::SwarmOptions (named interpretations)
+//! [interpretation]        # profile = "literal" | "paper-fit", and any field of
+//!                         # nepso::optim::SwarmOptions, which overrides the profile's
 //! [[methods]]             # nepso::optim::MethodConfig, one table per method
 //! [paper]                 # optional: the paper's values, printed beside ours
 //! ```
 //!
 //! Every table rejects unknown fields. Errors name the file, the field (its
 //! key path, e.g. `methods[2].swarm`), the line, and what is allowed.
+//!
+//! The parsed [`Scenario`] is the resolved one: its `interpretation` is the
+//! profile's options with the fields set beside it applied (a file without
+//! `profile` starts from the literal profile), and every method parameter
+//! left out holds Table 5's value (variant 1's alpha the profile's). So a
+//! file that names its profile and one that spells out the same fields
+//! parse, hash and run alike.
 
 use crate::biped::BipedConfig;
-use crate::optim::{MethodConfig, SwarmOptions};
+use crate::optim::{InterpretationSpec, MethodConfig, Profile, SwarmOptions};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-/// A whole scenario file.
+/// A whole scenario file, resolved (see the module docs): it serialises
+/// without `profile`, so [`LoadedScenario::content_hash`] is the hash of
+/// what runs, whichever way the file says it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "ScenarioText")]
 pub struct Scenario {
     /// Name, seed, number of runs.
     pub experiment: ExperimentSection,
@@ -30,14 +40,53 @@ pub struct Scenario {
     /// The biped settings (only with `problem.kind = "biped"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub biped: Option<BipedConfig>,
-    /// Interpretation options shared by the swarm methods.
+    /// Interpretation options shared by the swarm methods: the profile's,
+    /// with the fields the file sets.
     #[serde(default)]
     pub interpretation: SwarmOptions,
-    /// The methods compared, in the order of every output.
+    /// The methods compared, in the order of every output, with Table 5's
+    /// values for the parameters the file leaves out.
     pub methods: Vec<MethodConfig>,
     /// The paper's values, to print beside ours.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub paper: Option<PaperSection>,
+}
+
+/// A scenario file as written: `[interpretation]` may name a profile and
+/// methods may leave parameters out. Parsed with the derive, so every
+/// error keeps its place in the file; [`Scenario`] is its resolution.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioText {
+    experiment: ExperimentSection,
+    problem: ProblemSection,
+    #[serde(default)]
+    biped: Option<BipedConfig>,
+    #[serde(default)]
+    interpretation: InterpretationSpec,
+    methods: Vec<MethodConfig>,
+    #[serde(default)]
+    paper: Option<PaperSection>,
+}
+
+impl From<ScenarioText> for Scenario {
+    fn from(t: ScenarioText) -> Self {
+        // A file that names no profile is literal: every scenario written
+        // before profiles existed keeps its meaning and its hash.
+        let (profile, interpretation) = t.interpretation.resolve(Profile::Literal);
+        Scenario {
+            experiment: t.experiment,
+            problem: t.problem,
+            biped: t.biped,
+            interpretation,
+            methods: t
+                .methods
+                .into_iter()
+                .map(|m| m.with_defaults(profile))
+                .collect(),
+            paper: t.paper,
+        }
+    }
 }
 
 /// `[experiment]`.

@@ -6,9 +6,18 @@
 //! field; every place where Sections 3–4 leave the implementation open is a
 //! named [`SwarmOptions`] field with a documented default (see
 //! `docs/interpretations/optim.md`).
+//!
+//! A parameter left out takes Table 5's value ([`MethodConfig::with_defaults`]:
+//! swarm 30, 50 generations, c1 = c2 = 1.7, K = 10, M = 300, variant 1's
+//! alpha from the profile). Scenarios apply it when they are parsed, the
+//! Python package and [`super::session::Session::with_defaults`] when they
+//! build a run; [`build_solver`] itself still refuses a missing parameter,
+//! so a caller that assembles a `MethodConfig` by hand is told what it left
+//! out instead of getting a value it did not choose.
 
 use super::cmaes::CmaEs;
 use super::options::{SwarmOptions, Topology};
+use super::profile::Profile;
 use super::random_search::RandomSearch;
 use super::solver::Solver;
 use super::swarm::{Rule, SwarmSolver};
@@ -50,6 +59,25 @@ impl Algorithm {
     ];
 }
 
+/// Table 5's swarm size N.
+pub const TABLE5_SWARM: usize = 30;
+/// Table 5's "Max generation".
+pub const TABLE5_GENERATIONS: usize = 50;
+/// Table 5's learning factors c1 = c2.
+pub const TABLE5_C: f64 = 1.7;
+/// Table 5's sampling number K (NEPSO).
+pub const TABLE5_K: usize = 10;
+/// Table 5's repository size M (NEPSO).
+pub const TABLE5_M: usize = 300;
+
+fn table5_swarm() -> usize {
+    TABLE5_SWARM
+}
+
+fn table5_generations() -> usize {
+    TABLE5_GENERATIONS
+}
+
 /// One method of a scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -59,10 +87,13 @@ pub struct MethodConfig {
     /// The algorithm.
     pub algorithm: Algorithm,
     /// Swarm size N (population size lambda for CMA-ES, samples per
-    /// generation for random search).
+    /// generation for random search); Table 5's 30 when left out.
+    #[serde(default = "table5_swarm")]
     pub swarm: usize,
-    /// Generation budget ("Max generation" of Tables 5 and 10). Whether the
-    /// initial swarm is one of them is [`SwarmOptions::initial_swarm`].
+    /// Generation budget ("Max generation" of Tables 5 and 10); Table 5's
+    /// 50 when left out. Whether the initial swarm is one of them is
+    /// [`SwarmOptions::initial_swarm`].
+    #[serde(default = "table5_generations")]
     pub generations: usize,
     /// Cognition learning factor c1 (canonical, variants 1 and 2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -104,39 +135,54 @@ impl MethodConfig {
     }
 
     /// Table 5 of the paper for one of the five PSO methods (swarm 30,
-    /// 50 generations, c1 = c2 = 1.7, alpha = 1.66, K = 10, M = 300).
-    /// The baselines get the same swarm and budget.
+    /// 50 generations, c1 = c2 = 1.7, alpha = 1.66 as printed, K = 10,
+    /// M = 300), labelled as in the scenario files. The baselines get the
+    /// same swarm and budget. This is the literal profile's method;
+    /// [`MethodConfig::paper`] takes the profile.
     pub fn table5(algorithm: Algorithm) -> Self {
-        let (name, mut m) = match algorithm {
-            Algorithm::Canonical => ("Canonical PSO", Self::new("", algorithm, 30, 50)),
-            Algorithm::Variant1 => ("PSO Variant 1", Self::new("", algorithm, 30, 50)),
-            Algorithm::Variant2 => ("PSO Variant 2", Self::new("", algorithm, 30, 50)),
-            Algorithm::Variant3 => ("PSO Variant 3", Self::new("", algorithm, 30, 50)),
-            Algorithm::Nepso => ("NEPSO", Self::new("", algorithm, 30, 50)),
-            Algorithm::Cmaes => ("CMA-ES (not in paper)", Self::new("", algorithm, 30, 50)),
-            Algorithm::Random => (
-                "Random search (not in paper)",
-                Self::new("", algorithm, 30, 50),
-            ),
+        Self::paper(algorithm, Profile::Literal)
+    }
+
+    /// Table 5's method for `algorithm` under `profile` (variant 1's alpha
+    /// is the profile's), labelled as in the scenario files ("NEPSO",
+    /// "Canonical PSO", ...).
+    pub fn paper(algorithm: Algorithm, profile: Profile) -> Self {
+        let name = match algorithm {
+            Algorithm::Canonical => "Canonical PSO",
+            Algorithm::Variant1 => "PSO Variant 1",
+            Algorithm::Variant2 => "PSO Variant 2",
+            Algorithm::Variant3 => "PSO Variant 3",
+            Algorithm::Nepso => "NEPSO",
+            Algorithm::Cmaes => "CMA-ES (not in paper)",
+            Algorithm::Random => "Random search (not in paper)",
         };
-        m.name = name.to_string();
-        match algorithm {
-            Algorithm::Canonical | Algorithm::Variant2 => {
-                m.c1 = Some(1.7);
-                m.c2 = Some(1.7);
-            }
-            Algorithm::Variant1 => {
-                m.c1 = Some(1.7);
-                m.c2 = Some(1.7);
-                m.alpha = Some(1.66);
-            }
-            Algorithm::Nepso => {
-                m.k = Some(10);
-                m.m = Some(300);
-            }
-            _ => {}
+        Self::new(name, algorithm, TABLE5_SWARM, TABLE5_GENERATIONS).with_defaults(profile)
+    }
+
+    /// Fill every parameter the algorithm reads and `self` leaves out with
+    /// Table 5's value: c1 = c2 = 1.7 (canonical, variants 1 and 2),
+    /// variant 1's alpha from `profile` ([`Profile::variant1_alpha`]),
+    /// K = 10 and M = 300 (NEPSO). A parameter that is set stays as it is,
+    /// and so does one the algorithm does not read (so [`build_solver`]
+    /// still reports it). CMA-ES's `sigma0` is not the paper's and keeps
+    /// its own default in [`build_solver`].
+    pub fn with_defaults(mut self, profile: Profile) -> Self {
+        let fill_c = matches!(
+            self.algorithm,
+            Algorithm::Canonical | Algorithm::Variant1 | Algorithm::Variant2
+        );
+        if fill_c {
+            self.c1 = self.c1.or(Some(TABLE5_C));
+            self.c2 = self.c2.or(Some(TABLE5_C));
         }
-        m
+        if self.algorithm == Algorithm::Variant1 {
+            self.alpha = self.alpha.or(Some(profile.variant1_alpha()));
+        }
+        if self.algorithm == Algorithm::Nepso {
+            self.k = self.k.or(Some(TABLE5_K));
+            self.m = self.m.or(Some(TABLE5_M));
+        }
+        self
     }
 }
 
@@ -152,11 +198,22 @@ pub struct ConfigError {
     pub message: String,
 }
 
-fn err(method: &MethodConfig, field: &str, message: impl Into<String>) -> ConfigError {
+/// A [`ConfigError`] about `field` of `method`.
+pub fn err(method: &MethodConfig, field: &str, message: impl Into<String>) -> ConfigError {
     ConfigError {
         method: method.name.clone(),
         field: field.to_string(),
         message: message.into(),
+    }
+}
+
+/// How a refused float is shown: a NaN or an infinity is "not finite"
+/// (never "missing": the value is there, it is just not a number to use).
+pub fn got(x: f64) -> String {
+    if x.is_finite() {
+        format!("got {x}")
+    } else {
+        format!("got {x}, which is not finite")
     }
 }
 
@@ -167,7 +224,8 @@ fn need_f64(m: &MethodConfig, field: &str, v: Option<f64>) -> Result<f64, Config
             m,
             field,
             format!(
-                "required for algorithm {:?}; allowed: a finite number > 0",
+                "required for algorithm {:?}; allowed: a finite number > 0 \
+                 (MethodConfig::with_defaults fills Table 5's value)",
                 m.algorithm
             ),
         )),
@@ -175,7 +233,7 @@ fn need_f64(m: &MethodConfig, field: &str, v: Option<f64>) -> Result<f64, Config
         Some(x) => Err(err(
             m,
             field,
-            format!("got {x}; allowed: a finite number > 0"),
+            format!("{}; allowed: a finite number > 0", got(x)),
         )),
     }
 }
@@ -186,7 +244,8 @@ fn need_usize(m: &MethodConfig, field: &str, v: Option<usize>) -> Result<usize, 
             m,
             field,
             format!(
-                "required for algorithm {:?}; allowed: an integer >= 1",
+                "required for algorithm {:?}; allowed: an integer >= 1 \
+                 (MethodConfig::with_defaults fills Table 5's value)",
                 m.algorithm
             ),
         )),
@@ -215,7 +274,7 @@ pub fn validate_options(method: &MethodConfig, o: &SwarmOptions) -> Result<(), C
         return Err(err(
             method,
             "interpretation.bandwidth_h",
-            format!("got {}; allowed: a finite number > 0", o.bandwidth_h),
+            format!("{}; allowed: a finite number > 0", got(o.bandwidth_h)),
         ));
     }
     if o.topology == Topology::Ring && o.ring_radius == 0 {
@@ -265,6 +324,11 @@ pub fn build_solver(
     options: &SwarmOptions,
 ) -> Result<Box<dyn Solver>, ConfigError> {
     validate_options(method, options)?;
+    // The maxima first: a solver sized by an absurd value would fail in an
+    // allocation, which aborts the process (and a Python interpreter with it).
+    if let Some((field, message)) = super::limits::method_over(method) {
+        return Err(err(method, field, message));
+    }
     if method.name.trim().is_empty() {
         return Err(err(method, "name", "empty; allowed: a non-empty label"));
     }
@@ -338,7 +402,7 @@ pub fn build_solver(
                     return Err(err(
                         m,
                         "sigma0",
-                        format!("got {s}; allowed: a number in (0, 1]"),
+                        format!("{}; allowed: a number in (0, 1]", got(s)),
                     ))
                 }
             };

@@ -8,7 +8,9 @@
 //! * [`nepso`]: the experience repository, kernel smoother (22), e_best (19–21);
 //! * [`cmaes`], [`random_search`]: baselines NOT from the paper;
 //! * [`options`]: the interpretation options (`[interpretation]`), pure data;
-//! * [`profile`]: the two named readings, `literal` and `paper-fit`;
+//! * [`profile`]: the two named readings, `literal` and `paper-fit`, and the
+//!   `[interpretation]` table as written ([`InterpretationSpec`]);
+//! * [`limits`]: the maxima of every size, one check for every caller;
 //! * [`session`]: one run as an object (ask/tell, errors instead of panics, bytes);
 //! * [`config`]: scenario-facing method parameters, validation, [`build_solver`].
 //!
@@ -16,7 +18,7 @@
 //!
 //! ```
 //! use nepso::optim::{build_solver, run_to_end, Algorithm, Bounds, Direction, MethodConfig,
-//!                    Problem, SwarmOptions};
+//!                    Problem, Profile};
 //!
 //! struct Shifted(Bounds);
 //! impl Problem for Shifted {
@@ -26,17 +28,22 @@
 //! }
 //!
 //! let problem = Shifted(Bounds::uniform(4, -5.0, 5.0).unwrap());
-//! let method = MethodConfig::table5(Algorithm::Variant3); // swarm 30, 50 generations
-//! let solver = build_solver(&method, &SwarmOptions::default()).unwrap();
+//! // Table 5 (swarm 30, 50 generations) under the default profile,
+//! // paper-fit; `Profile::Literal` is the paper as printed.
+//! let profile = Profile::default();
+//! let method = MethodConfig::paper(Algorithm::Variant3, profile);
+//! let solver = build_solver(&method, &profile.options()).unwrap();
 //! let mut rng = nepso::seed::run_rng(42, &method.name, 0);
 //! let state = run_to_end(solver.as_ref(), &problem, &mut rng, |_| {});
-//! assert_eq!(state.progress.evaluations, 50 * 30);
+//! // Paper-fit counts the random swarm as an extra generation 0.
+//! assert_eq!(state.progress.evaluations, 51 * 30);
 //! assert!(state.progress.best.unwrap().evaluation.value < 1e-3);
 //! ```
 
 pub mod cmaes;
 pub mod config;
 pub mod float_serde;
+pub mod limits;
 pub mod nepso;
 pub mod options;
 pub mod problem;
@@ -50,5 +57,5 @@ pub mod swarm;
 pub use config::{build_solver, Algorithm, ConfigError, MethodConfig};
 pub use options::SwarmOptions;
 pub use problem::{Bounds, BoundsError, Direction, Evaluation, Problem};
-pub use profile::Profile;
+pub use profile::{InterpretationSpec, Profile};
 pub use solver::{run_to_end, BestSoFar, InnerState, Progress, Solver, SolverState};
