@@ -51,6 +51,14 @@ fn bad_parameter_files_are_refused() {
         .unwrap_err()
         .to_string()
         .contains("missing"));
+    // A NaN or an infinity is there but not finite: never "missing".
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut all: Vec<(String, f64)> = space.names().into_iter().map(|n| (n, 0.0)).collect();
+        all[3].1 = bad;
+        let e = to_vector(&space, &all).unwrap_err().to_string();
+        assert!(e.contains(&format!("parameter `{}` is", all[3].0)), "{e}");
+        assert!(e.contains("not finite") && !e.contains("missing"), "{e}");
+    }
     named.push(("gamma_ankle2".into(), 0.5));
     named.push(("nonsense".into(), 0.5));
     assert!(to_vector(&space, &named)

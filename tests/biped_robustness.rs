@@ -97,3 +97,36 @@ fn robust_objective_is_the_mean_or_quantile_of_common_perturbed_episodes() {
         worst.to_bits()
     );
 }
+
+#[test]
+fn the_number_of_copies_has_a_maximum_and_progress_sees_every_copy() {
+    let spec = |n, rel| PerturbSpec { n, rel, seed: 1 };
+    assert_eq!(spec(robustness::MAX_COPIES, 0.01).check(), Ok(()));
+    let (field, msg) = spec(robustness::MAX_COPIES + 1, 0.01).check().unwrap_err();
+    assert_eq!(field, "n");
+    assert!(msg.contains("above the maximum 10000"), "{msg}");
+    assert_eq!(spec(0, 0.01).check().unwrap_err().0, "n");
+    let (field, msg) = spec(5, f64::NAN).check().unwrap_err();
+    assert_eq!(field, "rel");
+    assert!(msg.contains("not finite"), "{msg}");
+    assert_eq!(spec(5, 1.5).check().unwrap_err().0, "rel");
+    // The robust objective's episodes share the maximum.
+    let mut c = BipedConfig::default();
+    c.robust.episodes = robustness::MAX_COPIES + 1;
+    let e = BipedProblem::new(c).err().unwrap().to_string();
+    assert!(
+        e.contains("robust.episodes") && e.contains("above the maximum"),
+        "{e}"
+    );
+
+    let mut c = config(0.5);
+    c.isolate = false;
+    let p = BipedProblem::new(c).unwrap();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let s = spec(5, 0.05);
+    let with = robustness::replay_with(&p, &walker(), &s, &|| {
+        done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    });
+    assert_eq!(done.into_inner(), 5);
+    assert_eq!(with, robustness::replay(&p, &walker(), &s));
+}

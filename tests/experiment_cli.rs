@@ -388,3 +388,40 @@ fn ctrl_c_stops_cleanly_and_says_how_to_resume() {
     ]);
     assert_eq!(outputs(&out), outputs(&whole));
 }
+
+#[test]
+fn evaluate_refuses_too_many_perturbed_copies_and_non_finite_parameters() {
+    let gait = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gaits/walker-es-seed3.toml");
+    let o = nepso(&[
+        "evaluate",
+        gait.to_str().unwrap(),
+        "--perturb",
+        "1000000000",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--perturb: 1000000000 is above the maximum 10000"),
+        "{err}"
+    );
+    // Refused before the nominal episode runs: nothing was printed.
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(&gait).unwrap();
+    let (head, rest) = text.split_once("[params]\n").unwrap();
+    let (first, tail) = rest.split_once('\n').unwrap();
+    let name = first.split('=').next().unwrap().trim();
+    let bad = dir.path().join("nan.toml");
+    std::fs::write(&bad, format!("{head}[params]\n{name} = nan\n{tail}")).unwrap();
+    let o = nepso(&["evaluate", bad.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!("parameter `{name}` is NaN, which is not finite")),
+        "{err}"
+    );
+}

@@ -161,8 +161,7 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
                 .map(|run| {
                     curves
                         .lines()
-                        .filter(|l| l.starts_with(&format!("{},{run},", m.method)))
-                        .last()
+                        .rfind(|l| l.starts_with(&format!("{},{run},", m.method)))
                         .unwrap()
                 })
                 .collect();

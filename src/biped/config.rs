@@ -110,6 +110,22 @@ pub struct SimConfig {
     pub fall: FallCriterion,
 }
 
+impl SimConfig {
+    /// The message when an episode would be longer than
+    /// [`MAX_EPISODE_STEPS`] (`t_pre / dt`): the one check of the scenario
+    /// files, `nepso evaluate` and the Python package.
+    pub fn steps_over(&self) -> Option<String> {
+        let steps = self.t_pre / self.dt;
+        (self.dt > 0.0 && steps.is_finite() && steps > MAX_EPISODE_STEPS).then(|| {
+            format!(
+                "t_pre / dt = {} / {} = {steps:.0} steps is above the maximum \
+                 {MAX_EPISODE_STEPS} (see the limits in docs/running.md)",
+                self.t_pre, self.dt
+            )
+        })
+    }
+}
+
 impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
@@ -260,16 +276,8 @@ impl BipedConfig {
                 format!("{} s is too coarse (<= 0.01)", s.dt),
             ));
         }
-        if s.t_pre / s.dt > MAX_EPISODE_STEPS {
-            return Err((
-                "sim.t_pre".into(),
-                format!(
-                    "t_pre / dt = {} / {} = {:.0} steps is above the maximum {MAX_EPISODE_STEPS}",
-                    s.t_pre,
-                    s.dt,
-                    s.t_pre / s.dt
-                ),
-            ));
+        if let Some(msg) = s.steps_over() {
+            return Err(("sim.t_pre".into(), msg));
         }
         if s.stepper == Stepper::Quick && !(1..=8).contains(&s.quick_iterations) {
             return Err((
@@ -313,11 +321,8 @@ impl BipedConfig {
             ));
         }
         let r = &self.robust;
-        if r.episodes > 10_000 {
-            return Err((
-                "robust.episodes".into(),
-                format!("{} must be <= 10000", r.episodes),
-            ));
+        if let Some(msg) = super::robustness::copies_over(r.episodes) {
+            return Err(("robust.episodes".into(), msg));
         }
         if !(r.rel.is_finite() && (0.0..=1.0).contains(&r.rel)) {
             return Err(("robust.rel".into(), format!("{} must lie in [0, 1]", r.rel)));

@@ -15,6 +15,21 @@ use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// The most perturbed copies of one replay (`nepso evaluate --perturb N`)
+/// and the most episodes of the robust objective (`biped.robust.episodes`):
+/// each copy is a whole episode (about 0.15 s of CPU at the default 10 s),
+/// so this is about 25 CPU minutes, and a typo of a few digits is refused
+/// instead of running for days.
+pub const MAX_COPIES: usize = 10_000;
+
+/// The message when `n` copies are more than [`MAX_COPIES`]: the one
+/// check of `--perturb` and `robust.episodes`.
+pub fn copies_over(n: usize) -> Option<String> {
+    (n > MAX_COPIES).then(|| {
+        format!("{n} is above the maximum {MAX_COPIES} (see the limits in docs/running.md)")
+    })
+}
+
 /// What a replay perturbs and how often.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PerturbSpec {
@@ -27,6 +42,27 @@ pub struct PerturbSpec {
 }
 
 impl PerturbSpec {
+    /// Check N (1 to [`MAX_COPIES`]) and R (in [0, 1]); the error names the
+    /// field (`n` or `rel`).
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        if self.n == 0 {
+            return Err(("n", format!("got 0; allowed: 1 to {MAX_COPIES} copies")));
+        }
+        if let Some(msg) = copies_over(self.n) {
+            return Err(("n", msg));
+        }
+        if !(self.rel.is_finite() && (0.0..=1.0).contains(&self.rel)) {
+            return Err((
+                "rel",
+                format!(
+                    "{}; allowed: a number in [0, 1]",
+                    crate::optim::config::got(self.rel)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The setting of the robustness columns of `best-params.csv` and the
     /// Table 11 report: 20 draws at R = 0.01.
     pub fn report(seed: u64) -> Self {
@@ -134,10 +170,26 @@ impl Replay {
 /// evaluated with the problem's isolation and its nominal (single-episode)
 /// fitness.
 pub fn replay(problem: &BipedProblem, x: &[f64], spec: &PerturbSpec) -> Replay {
+    replay_with(problem, x, spec, &|| {})
+}
+
+/// [`replay`], calling `done` after each copy's episode (from the worker
+/// threads, in completion order: a progress display). The outcomes are in
+/// draw order whatever the order of completion.
+pub fn replay_with(
+    problem: &BipedProblem,
+    x: &[f64],
+    spec: &PerturbSpec,
+    done: &(dyn Fn() + Sync),
+) -> Replay {
     let params = perturbed_copies(x, problem.bounds_ref(), spec);
     let outcomes = params
         .par_iter()
-        .map(|p| problem.nominal_outcome(p))
+        .map(|p| {
+            let o = problem.nominal_outcome(p);
+            done();
+            o
+        })
         .collect();
     Replay { params, outcomes }
 }

@@ -37,6 +37,8 @@ pub struct EvaluateArgs {
     /// Also replay N perturbed copies: every parameter multiplied by
     /// (1 + R N(0, 1)) and clipped to its range, evaluated in parallel
     /// (sandboxed unless the configuration says `isolate = false`).
+    /// N is 1 to 10000 (each copy is an episode); a progress bar shows the
+    /// copies done when stderr is a terminal.
     #[arg(long, value_name = "N")]
     pub perturb: Option<usize>,
     /// R of `--perturb`.
@@ -147,10 +149,12 @@ pub fn read_params(path: &Path) -> anyhow::Result<ParamFile> {
     })
 }
 
-/// Order named values as the space wants them; every name must be known
-/// and every component given.
+/// Order named values as the space wants them; every name must be known,
+/// every component given once, and every value finite (a NaN or an
+/// infinity is reported as not finite: it is there, but no episode can use
+/// it, and `--unchecked` does not change that).
 pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<Vec<f64>> {
-    let mut x = vec![f64::NAN; space.specs().len()];
+    let mut x: Vec<Option<f64>> = vec![None; space.specs().len()];
     for (n, v) in named {
         let i = space.index(n).with_context(|| {
             format!(
@@ -158,13 +162,32 @@ pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<
                 space.names().join(", ")
             )
         })?;
-        anyhow::ensure!(x[i].is_nan(), "parameter `{n}` given twice");
-        x[i] = *v;
+        anyhow::ensure!(x[i].is_none(), "parameter `{n}` given twice");
+        anyhow::ensure!(v.is_finite(), "parameter `{n}` is {v}, which is not finite");
+        x[i] = Some(*v);
     }
-    if let Some(i) = x.iter().position(|v| v.is_nan()) {
-        anyhow::bail!("parameter `{}` missing", space.specs()[i].name);
+    x.iter()
+        .zip(space.specs())
+        .map(|(v, s)| v.with_context(|| format!("parameter `{}` missing", s.name)))
+        .collect()
+}
+
+/// A progress bar over the `n` copies of `--perturb`, on stderr when it
+/// is a terminal (hidden otherwise, so logs and pipes stay clean).
+fn copies_bar(n: usize) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
     }
-    Ok(x)
+    let bar = indicatif::ProgressBar::new(n as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:28.cyan/blue}] {pos}/{len} perturbed copies, {eta} left",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    bar
 }
 
 /// Run `nepso evaluate`.
@@ -180,6 +203,18 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
         None => file_cfg.unwrap_or_default(),
     };
     let problem = BipedProblem::new(cfg)?;
+    let spec = args.perturb.map(|n| PerturbSpec {
+        n,
+        rel: args.rel,
+        seed: args.seed,
+    });
+    // Before the nominal episode: a bad --perturb should not wait for it.
+    if let Some(spec) = &spec {
+        spec.check().map_err(|(field, msg)| {
+            let flag = if field == "n" { "--perturb" } else { "--rel" };
+            anyhow::anyhow!("{flag}: {msg}")
+        })?;
+    }
     let x = to_vector(problem.space(), &named)?;
     if let Err(msg) = problem.space().check(&x) {
         if args.unchecked {
@@ -208,19 +243,12 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     println!("branch       {}", o.tag);
     println!("fitness      {:?}", o.value);
     println!("wall time    {wall:.3} s");
-    if let Some(n) = args.perturb {
-        anyhow::ensure!(
-            args.rel.is_finite() && (0.0..=1.0).contains(&args.rel),
-            "--rel {} must lie in [0, 1]",
-            args.rel
-        );
-        let spec = PerturbSpec {
-            n,
-            rel: args.rel,
-            seed: args.seed,
-        };
+    if let Some(spec) = spec {
+        let n = spec.n;
         let t0 = std::time::Instant::now();
-        let rep = robustness::replay(&problem, &x, &spec);
+        let bar = copies_bar(n);
+        let rep = robustness::replay_with(&problem, &x, &spec, &|| bar.inc(1));
+        bar.finish_and_clear();
         let s = rep.summary();
         println!(
             "perturbed    {n} copies, R = {}, seed {} ({:.3} s)",

@@ -11,76 +11,43 @@
 //! lower.
 
 use super::scenario::{LoadedScenario, ProblemKind, ScenarioError};
-use crate::optim::{Algorithm, MethodConfig};
+use crate::optim::limits::{dimension_over, method_over, over};
+pub use crate::optim::limits::{
+    gib, job_bytes, machine_memory, CURVE_ROW_BYTES, MAX_DIMENSION, MAX_GENERATIONS, MAX_K, MAX_M,
+    MAX_SWARM,
+};
 
 /// Maximum of `experiment.runs`.
 pub const MAX_RUNS: usize = 1_000_000;
-/// Maximum of `methods[i].swarm`.
-pub const MAX_SWARM: usize = 1_000_000;
-/// Maximum of `methods[i].generations`.
-pub const MAX_GENERATIONS: usize = 10_000_000;
-/// Maximum of `problem.dimension`.
-pub const MAX_DIMENSION: usize = 100_000;
-/// Maximum of NEPSO's sampling number `methods[i].k`.
-pub const MAX_K: usize = 100_000;
-/// Maximum of NEPSO's repository size `methods[i].m`.
-pub const MAX_M: usize = 10_000_000;
 /// Maximum of the biped's episode length in steps, `biped.sim.t_pre /
-/// biped.sim.dt` (checked by [`crate::biped::BipedConfig::validate`]).
+/// biped.sim.dt` (checked by [`crate::biped::SimConfig::steps_over`]).
 pub const MAX_EPISODE_STEPS: f64 = crate::biped::config::MAX_EPISODE_STEPS;
-
-/// Bytes held per `curves.csv` row while the outputs are assembled.
-const CURVE_ROW_BYTES: f64 = 80.0;
 
 /// Check every size field of `s` against its maximum, then the memory the
 /// run would need against the machine's.
 pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
     let sc = &s.scenario;
-    let over = |v: usize, max: usize| {
-        format!("{v} is above the maximum {max} (see the limits in docs/running.md)")
-    };
     if sc.experiment.runs > MAX_RUNS {
         return Err(s.error("experiment", "runs", over(sc.experiment.runs, MAX_RUNS)));
     }
     let dim = match sc.problem.kind {
         ProblemKind::Function => {
             let d = sc.problem.dimension.unwrap_or(1);
-            if d > MAX_DIMENSION {
-                return Err(s.error("problem", "dimension", over(d, MAX_DIMENSION)));
+            if let Some(msg) = dimension_over(d) {
+                return Err(s.error("problem", "dimension", msg));
             }
             d
         }
         ProblemKind::Biped => {
-            if let Some(b) = &sc.biped {
-                let steps = b.sim.t_pre / b.sim.dt;
-                if b.sim.dt > 0.0 && steps.is_finite() && steps > MAX_EPISODE_STEPS {
-                    return Err(s.error(
-                        "biped.sim",
-                        "t_pre",
-                        format!(
-                            "t_pre / dt = {} / {} = {steps:.0} steps is above the maximum \
-                             {MAX_EPISODE_STEPS} (see the limits in docs/running.md)",
-                            b.sim.t_pre, b.sim.dt
-                        ),
-                    ));
-                }
+            if let Some(msg) = sc.biped.as_ref().and_then(|b| b.sim.steps_over()) {
+                return Err(s.error("biped.sim", "t_pre", msg));
             }
             crate::cpg::params::DIM
         }
     };
     for (i, m) in sc.methods.iter().enumerate() {
-        let table = format!("methods[{i}]");
-        if m.swarm > MAX_SWARM {
-            return Err(s.error(&table, "swarm", over(m.swarm, MAX_SWARM)));
-        }
-        if m.generations > MAX_GENERATIONS {
-            return Err(s.error(&table, "generations", over(m.generations, MAX_GENERATIONS)));
-        }
-        if let Some(k) = m.k.filter(|&k| k > MAX_K) {
-            return Err(s.error(&table, "k", over(k, MAX_K)));
-        }
-        if let Some(cap) = m.m.filter(|&c| c > MAX_M) {
-            return Err(s.error(&table, "m", over(cap, MAX_M)));
+        if let Some((field, msg)) = method_over(m) {
+            return Err(s.error(&format!("methods[{i}]"), field, msg));
         }
     }
     let Some(have) = machine_memory() else {
@@ -127,47 +94,6 @@ pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
         }
     }
     Ok(())
-}
-
-/// The bytes one job of `m` holds in `dim` dimensions over `asks`
-/// generations, and the field that contributes most (`swarm`, `m`,
-/// `dimension` or `generations`).
-pub fn job_bytes(m: &MethodConfig, dim: usize, asks: f64) -> (f64, &'static str) {
-    let (n, d) = (m.swarm as f64, dim as f64);
-    let curve = asks * CURVE_ROW_BYTES;
-    // Positions, velocities, personal bests, neighbourhood bests and the
-    // batch handed to the problem: about five swarm-sized matrices.
-    let swarm = 8.0 * 5.0 * n * d;
-    let mut parts = vec![(swarm, "swarm"), (curve, "generations")];
-    match m.algorithm {
-        Algorithm::Nepso => {
-            let k = m.k.unwrap_or(0) as f64;
-            let cap = m.m.unwrap_or(0) as f64;
-            parts.push((8.0 * (cap * (d + 1.0) + k * d), "m"));
-        }
-        // The covariance, its eigenvectors, the update and a scratch copy.
-        Algorithm::Cmaes => parts.push((8.0 * 4.0 * d * d, "dimension")),
-        _ => {}
-    }
-    let total = parts.iter().map(|p| p.0).sum();
-    let field = parts
-        .iter()
-        .fold((0.0, "swarm"), |a, p| if p.0 > a.0 { *p } else { a })
-        .1;
-    (total, field)
-}
-
-/// The machine's physical memory in bytes (`MemTotal` of /proc/meminfo),
-/// if it can be read.
-pub fn machine_memory() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024.0)
-}
-
-fn gib(bytes: f64) -> String {
-    format!("{:.1} GiB", bytes / (1u64 << 30) as f64)
 }
 
 #[cfg(test)]

@@ -28,10 +28,28 @@
 //! let again = Session::from_bytes(&bytes).unwrap();
 //! assert_eq!(again.best_value(), s.best_value());
 //! ```
+//!
+//! [`Session::with_defaults`] is the short way: Table 5's parameters and the
+//! paper-fit profile ([`Profile::default`]), as the Python package does.
+//!
+//! ```
+//! use nepso::optim::session::Session;
+//! use nepso::optim::{Algorithm, Bounds, Direction, Profile};
+//! use nepso::seed::SearchRng;
+//! use rand::SeedableRng;
+//!
+//! let bounds = Bounds::uniform(10, -600.0, 600.0).unwrap();
+//! let rng = SearchRng::seed_from_u64(1);
+//! let s = Session::with_defaults(Algorithm::Nepso, bounds, Direction::Minimize, rng).unwrap();
+//! assert_eq!((s.method().swarm, s.method().k, s.method().m), (30, Some(10), Some(300)));
+//! assert_eq!(Profile::identify(s.options()), Some(Profile::PaperFit));
+//! ```
 
-use super::config::{build_solver, ConfigError, MethodConfig};
+use super::config::{build_solver, err, Algorithm, ConfigError, MethodConfig};
+use super::limits;
 use super::options::SwarmOptions;
 use super::problem::{Bounds, Direction, Evaluation};
+use super::profile::Profile;
 use super::solver::{Solver, SolverState};
 use crate::seed::SearchRng;
 use serde::{Deserialize, Serialize};
@@ -98,16 +116,68 @@ pub struct Session {
 
 impl Session {
     /// Build the solver and its initial state; `rng` is used for `init` and
-    /// then for every `ask` and `tell`, as in the experiment runner.
+    /// then for every `ask` and `tell`, as in the experiment runner
+    /// (independent seeding).
+    ///
+    /// The sizes are checked against the library's maxima and the machine's
+    /// memory first ([`super::limits`]), so a bad size is an error that
+    /// names the field, never a failed allocation.
     pub fn new(
         method: MethodConfig,
         options: SwarmOptions,
         bounds: Bounds,
         direction: Direction,
+        rng: SearchRng,
+    ) -> Result<Self, SessionError> {
+        Self::start(method, options, bounds, direction, None, rng)
+    }
+
+    /// [`Session::new`] with the initial swarm drawn from `init` instead of
+    /// `rng`: a scenario's paired seeding (`experiment.seeding =
+    /// "paired"`), where `init` is
+    /// `SearchRng::seed_from_u64(nepso::seed::init_seed(seed, run, swarm, lower, upper))`
+    /// and `rng` the method's run stream.
+    pub fn with_initial_stream(
+        method: MethodConfig,
+        options: SwarmOptions,
+        bounds: Bounds,
+        direction: Direction,
+        init: SearchRng,
+        rng: SearchRng,
+    ) -> Result<Self, SessionError> {
+        Self::start(method, options, bounds, direction, Some(init), rng)
+    }
+
+    /// `algorithm` as the paper sets it up: Table 5's parameters
+    /// ([`MethodConfig::paper`]) under the default profile, paper-fit,
+    /// labelled as in the scenario files ("NEPSO", ...).
+    pub fn with_defaults(
+        algorithm: Algorithm,
+        bounds: Bounds,
+        direction: Direction,
+        rng: SearchRng,
+    ) -> Result<Self, SessionError> {
+        let profile = Profile::default();
+        let method = MethodConfig::paper(algorithm, profile);
+        Self::new(method, profile.options(), bounds, direction, rng)
+    }
+
+    fn start(
+        method: MethodConfig,
+        options: SwarmOptions,
+        bounds: Bounds,
+        direction: Direction,
+        init: Option<SearchRng>,
         mut rng: SearchRng,
     ) -> Result<Self, SessionError> {
+        // build_solver checks the method's own maxima; the box's dimension
+        // and the memory are only known here.
         let solver = build_solver(&method, &options)?;
-        let state = solver.init(&bounds, direction, &mut rng);
+        check_size(&method, &options, bounds.dim())?;
+        let state = match init {
+            Some(mut init) => solver.init(&bounds, direction, &mut init),
+            None => solver.init(&bounds, direction, &mut rng),
+        };
         Ok(Session {
             method,
             options,
@@ -245,6 +315,7 @@ impl Session {
             )));
         }
         let solver = build_solver(&saved.method, &saved.options)?;
+        check_size(&saved.method, &saved.options, saved.bounds.dim())?;
         // The state must be the kind this solver drives, or ask/tell would
         // panic on a foreign state.
         let expected = solver.init(
@@ -268,6 +339,23 @@ impl Session {
             pending: saved.pending,
         })
     }
+}
+
+/// The dimension's maximum and the memory of one run, against the
+/// machine's (the scenario check adds the jobs that run at once).
+fn check_size(
+    method: &MethodConfig,
+    options: &SwarmOptions,
+    dim: usize,
+) -> Result<(), ConfigError> {
+    if let Some(msg) = limits::dimension_over(dim) {
+        return Err(err(method, "dimension", msg));
+    }
+    let asks = options.total_asks(method.generations);
+    if let Some((field, msg)) = limits::memory_over(method, dim, asks) {
+        return Err(err(method, field, msg));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
