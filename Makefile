@@ -15,13 +15,16 @@ deps:
 reproduce: deps
 	cargo run --release -- reproduce --quick
 
-# The test suite: formatting, lints, and every test of the workspace.
+# The test suite: formatting, lints, the API docs without a warning, and
+# every test of the workspace.
 test: deps
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 	cargo test --workspace
 	cargo fmt --manifest-path python/Cargo.toml -- --check
 	cargo clippy --manifest-path python/Cargo.toml -- -D warnings
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --manifest-path python/Cargo.toml --quiet
 	NEPSO_BIN=target/debug/nepso $(MAKE) --no-print-directory pytest
 
 # The venv: maturin, numpy, pytest from PyPI.

@@ -3,9 +3,9 @@
 //! converts between Python and Rust values, releases the GIL around work
 //! that takes time, and turns the library's errors into Python exceptions.
 //!
-//! * [`optimizer`]: `nepso.Optimizer`, over `nepso::optim::session::Session`;
-//! * [`functions`]: the test functions of `nepso::functions`, vectorised;
-//! * [`biped`]: one episode of the CPG biped, or many in parallel.
+//! * `optimizer`: `nepso.Optimizer`, over `nepso::optim::session::Session`;
+//! * `functions`: the test functions of `nepso::functions`, vectorised;
+//! * `biped`: one episode of the CPG biped, or many in parallel.
 //!
 //! The Python package `nepso` (folder `nepso/` beside this crate) re-exports
 //! these under their public names and carries the type stubs.

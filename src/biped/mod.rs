@@ -46,7 +46,7 @@ pub enum BipedError {
 pub struct Outcome {
     /// The fitness (or `failure_fitness`).
     pub value: f64,
-    /// "eq27", "eq28" or "failed:<reason>".
+    /// `eq27`, `eq28` or `failed:<reason>`.
     pub tag: String,
     /// The measurements, when the episode ran to its end or to a fall.
     pub measurements: Option<Measurements>,

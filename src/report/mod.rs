@@ -7,7 +7,7 @@
 //! by hand: the study page pastes this output.
 //!
 //! * [`load`]: reading a folder;
-//! * [`format`]: 4-significant-digit numbers and ranks with ties;
+//! * [`format`](mod@format): 4-significant-digit numbers and ranks with ties;
 //! * [`markdown`]: the per-folder tables and the cross-tables;
 //! * [`sweep`]: the tables of a `nepso sweep` folder (`--sweep`);
 //! * [`cli`]: the subcommand's arguments.
