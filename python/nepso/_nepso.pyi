@@ -7,11 +7,14 @@ import numpy.typing as npt
 
 __version__: str
 ALGORITHMS: list[str]
+DEFAULT_PROFILE: str
 
 class EvaluationCrashed(RuntimeError):
     """A sandboxed biped evaluation whose child process died or could not be read."""
 
 def run_seed(scenario_seed: int, method: str, run: int) -> int: ...
+def init_seed(scenario_seed: int, run: int, swarm: int, bounds: Sequence[Tuple[float, float]]) -> int: ...
+def profiles() -> list[str]: ...
 
 class Optimizer:
     def __init__(
@@ -19,9 +22,10 @@ class Optimizer:
         method: str,
         bounds: Sequence[Tuple[float, float]],
         *,
-        swarm: int,
-        generations: int,
-        seed: int,
+        swarm: Optional[int] = None,
+        generations: Optional[int] = None,
+        seed: Optional[int] = None,
+        profile: Optional[Literal["paper-fit", "literal"]] = None,
         c1: Optional[float] = None,
         c2: Optional[float] = None,
         alpha: Optional[float] = None,
@@ -31,6 +35,7 @@ class Optimizer:
         interpretation: Optional[Mapping[str, Any]] = None,
         maximize: bool = False,
         name: Optional[str] = None,
+        init_seed: Optional[int] = None,
     ) -> None: ...
     def ask(self) -> npt.NDArray[np.float64]: ...
     def tell(self, values: Union[Sequence[float], npt.ArrayLike]) -> None: ...
@@ -53,6 +58,12 @@ class Optimizer:
     def dim(self) -> int: ...
     @property
     def name(self) -> str: ...
+    @property
+    def profile(self) -> Optional[str]: ...
+    @property
+    def interpretation(self) -> dict[str, Any]: ...
+    @property
+    def method_config(self) -> dict[str, Any]: ...
     def __getstate__(self) -> bytes: ...
     def __setstate__(self, state: bytes) -> None: ...
 

@@ -33,6 +33,50 @@ pub fn from_python<T: DeserializeOwned>(
     from_json(what, &text)
 }
 
+/// A library value as plain Python values (dicts, lists, numbers,
+/// strings), through JSON as [`from_python`] reads them.
+pub fn to_python<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(value)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// An optional non-negative integer argument (a size: swarm, generations,
+/// K, M). A Python int that does not fit 64 bits (a negative one, or one
+/// of more than 64 bits) is a ValueError naming the argument, as a size
+/// above the library's limits is, rather than pyo3's OverflowError; the
+/// limits themselves are the library's (`nepso::optim::limits`).
+pub fn size(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    unsigned::<usize>(name, obj)
+}
+
+/// An optional seed (any integer from 0 to 2^64 - 1), with the same
+/// conversion errors as [`size`].
+pub fn seed(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u64>> {
+    unsigned::<u64>(name, obj)
+}
+
+fn unsigned<'py, T: FromPyObject<'py>>(
+    name: &str,
+    obj: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Option<T>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    match obj.extract::<T>() {
+        Ok(v) => Ok(Some(v)),
+        Err(e) if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) => {
+            Err(PyValueError::new_err(format!(
+                "{name}: got {obj}; allowed: an integer from 0 to 2^64 - 1"
+            )))
+        }
+        Err(e) => Err(e),
+    }
+}
+
 /// [`from_python`] from JSON text.
 pub fn from_json<T: DeserializeOwned>(what: &str, text: &str) -> PyResult<T> {
     serde_json::from_str(text).map_err(|e| {

@@ -2,8 +2,9 @@
 //! `nepso::optim::session::Session`.
 
 use crate::convert;
+use nepso::optim::config::{TABLE5_GENERATIONS, TABLE5_SWARM};
 use nepso::optim::session::{Session, SessionError};
-use nepso::optim::{Algorithm, Bounds, Direction, MethodConfig, SwarmOptions};
+use nepso::optim::{Algorithm, Bounds, Direction, InterpretationSpec, MethodConfig, Profile};
 use nepso::seed::SearchRng;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -27,14 +28,20 @@ fn session_err(e: SessionError) -> PyErr {
 ///
 /// `method` is a scenario `algorithm` name: canonical, variant1, variant2,
 /// variant3, nepso, cmaes or random. `bounds` is a list of (low, high),
-/// one per dimension. `swarm` and `generations` are the scenario's; c1, c2,
-/// alpha, k, m and sigma0 are the method parameters its algorithm needs
-/// (Table 5: c1 = c2 = 1.7, alpha = 1.66, K = 10, M = 300); a parameter the
-/// algorithm does not use is an error. `interpretation` holds fields of a
-/// scenario's `[interpretation]` table. `seed` seeds the random stream
-/// (ChaCha8, `seed_from_u64`); `nepso.run_seed(s, name, r)` gives the seed
-/// that `nepso run` uses for run r of method `name`. The optimiser
-/// minimises unless `maximize=True`.
+/// one per dimension. Everything else has the paper's default: `swarm` 30
+/// and `generations` 50 (Table 5), and the parameters the algorithm needs
+/// (c1 = c2 = 1.7, K = 10, M = 300, variant 1's alpha the profile's: 0.66
+/// under paper-fit, 1.66 under literal); a parameter the algorithm does not
+/// use is an error. `profile` is "paper-fit" (the default: the reading
+/// that reproduces the paper's tables best) or "literal" (the paper as
+/// printed); `interpretation` holds fields of a scenario's
+/// `[interpretation]` table, which override the profile's. `seed` (default
+/// 0) seeds the random stream (ChaCha8, `seed_from_u64`);
+/// `nepso.run_seed(s, name, r)` gives the seed that `nepso run` uses for
+/// run r of method `name`, and `init_seed=nepso.init_seed(s, r, swarm,
+/// bounds)` draws the initial swarm as a scenario with paired seeding
+/// does. The optimiser minimises unless `maximize=True`. Sizes above the
+/// library's limits (docs/running.md) raise ValueError.
 #[pyclass(module = "nepso", name = "Optimizer")]
 pub struct Optimizer {
     inner: Session,
@@ -51,54 +58,68 @@ fn rows_to_array<'py>(py: Python<'py>, xs: Vec<Vec<f64>>, d: usize) -> Bound<'py
 #[pymethods]
 impl Optimizer {
     #[new]
-    #[pyo3(signature = (method, bounds, *, swarm, generations, seed, c1=None, c2=None, alpha=None, k=None, m=None, sigma0=None, interpretation=None, maximize=false, name=None))]
+    #[pyo3(signature = (method, bounds, *, swarm=None, generations=None, seed=None, profile=None, c1=None, c2=None, alpha=None, k=None, m=None, sigma0=None, interpretation=None, maximize=false, name=None, init_seed=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         method: &str,
         bounds: Vec<(f64, f64)>,
-        swarm: usize,
-        generations: usize,
-        seed: u64,
+        swarm: Option<&Bound<'_, PyAny>>,
+        generations: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
+        profile: Option<&str>,
         c1: Option<f64>,
         c2: Option<f64>,
         alpha: Option<f64>,
-        k: Option<usize>,
-        m: Option<usize>,
+        k: Option<&Bound<'_, PyAny>>,
+        m: Option<&Bound<'_, PyAny>>,
         sigma0: Option<f64>,
         interpretation: Option<&Bound<'_, PyAny>>,
         maximize: bool,
         name: Option<String>,
+        init_seed: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let algorithm: Algorithm =
             convert::from_json("method", &serde_json::Value::from(method).to_string())?;
-        let options: SwarmOptions = match interpretation {
+        let mut spec: InterpretationSpec = match interpretation {
             Some(d) if !d.is_none() => convert::from_python(py, "interpretation", d)?,
-            _ => SwarmOptions::default(),
+            _ => InterpretationSpec::default(),
         };
+        if let Some(p) = profile {
+            let p: Profile = p.parse().map_err(PyValueError::new_err)?;
+            spec.set_profile(p).map_err(PyValueError::new_err)?;
+        }
+        let (profile, options) = spec.resolve(Profile::default());
         let (lower, upper): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
         let bounds =
             Bounds::new(lower, upper).map_err(|e| PyValueError::new_err(format!("bounds: {e}")))?;
         let mut config = MethodConfig::new(
             name.as_deref().unwrap_or(method),
             algorithm,
-            swarm,
-            generations,
+            convert::size("swarm", swarm)?.unwrap_or(TABLE5_SWARM),
+            convert::size("generations", generations)?.unwrap_or(TABLE5_GENERATIONS),
         );
         config.c1 = c1;
         config.c2 = c2;
         config.alpha = alpha;
-        config.k = k;
-        config.m = m;
+        config.k = convert::size("k", k)?;
+        config.m = convert::size("m", m)?;
         config.sigma0 = sigma0;
+        let config = config.with_defaults(profile);
         let direction = if maximize {
             Direction::Maximize
         } else {
             Direction::Minimize
         };
-        let rng = SearchRng::seed_from_u64(seed);
+        let rng = SearchRng::seed_from_u64(convert::seed("seed", seed)?.unwrap_or(0));
+        let init = convert::seed("init_seed", init_seed)?.map(SearchRng::seed_from_u64);
         let inner = py
-            .allow_threads(|| Session::new(config, options, bounds, direction, rng))
+            .allow_threads(|| match init {
+                Some(init) => {
+                    Session::with_initial_stream(config, options, bounds, direction, init, rng)
+                }
+                None => Session::new(config, options, bounds, direction, rng),
+            })
             .map_err(session_err)?;
         Ok(Optimizer { inner })
     }
@@ -221,6 +242,28 @@ impl Optimizer {
     #[getter]
     fn name(&self) -> String {
         self.inner.method().name.clone()
+    }
+
+    /// The profile whose options are in force ("paper-fit" or "literal"),
+    /// or None when interpretation fields override it.
+    #[getter]
+    fn profile(&self) -> Option<&'static str> {
+        Profile::identify(self.inner.options()).map(Profile::name)
+    }
+
+    /// The interpretation options in force, as a scenario's
+    /// `[interpretation]` table spells them (every field).
+    #[getter]
+    fn interpretation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_python(py, &InterpretationSpec::from(self.inner.options()))
+    }
+
+    /// The method as a scenario's `[[methods]]` table spells it, with the
+    /// defaults filled in (name, algorithm, swarm, generations and the
+    /// algorithm's parameters).
+    #[getter]
+    fn method_config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_python(py, self.inner.method())
     }
 
     /// The whole run (method, options, box, solver state, random stream,

@@ -79,6 +79,9 @@ def cli_curves(tmp_path, text):
 def python_curve(seed, name, alg, params, run, function, swarm, generations, interpretation):
     f = fn.by_name(function)
     dim = 5
+    # A scenario that names no profile is literal; Python's default is
+    # paper-fit, so the literal runs say so.
+    profile = None if "profile" in interpretation else "literal"
     opt = nepso.Optimizer(
         alg,
         f.bounds(dim),
@@ -86,26 +89,38 @@ def python_curve(seed, name, alg, params, run, function, swarm, generations, int
         generations=generations,
         seed=nepso.run_seed(seed, name, run),
         interpretation=interpretation,
+        profile=profile,
         **params,
     )
     curve = []
     while not opt.done:
+        last = opt.generation
         opt.tell(f(opt.ask()))
-        curve.append((opt.generation, opt.evaluations, opt.best_f))
+        # curves.csv has a row per generation; under asynchronous updates
+        # a generation is one ask per particle.
+        if opt.generation != last:
+            curve.append((opt.generation, opt.evaluations, opt.best_f))
     return curve
 
 
 @pytest.mark.parametrize(
-    "interpretation",
-    [{}, {"bounds": "reflect", "e_best": "per_particle", "initial_swarm": "extra", "velocity_clamp": 0.3}],
-    ids=["defaults", "variant-interpretation"],
+    "interpretation,with_params",
+    [
+        ({}, True),
+        ({"bounds": "reflect", "e_best": "per_particle", "initial_swarm": "extra", "velocity_clamp": 0.3}, True),
+        # The paper-fit profile in the scenario and in Python, and every
+        # method parameter left to Table 5's defaults on both sides.
+        ({"profile": "paper-fit"}, False),
+    ],
+    ids=["defaults", "variant-interpretation", "paper-fit-and-table5-defaults"],
 )
-def test_curves_are_bit_identical_to_nepso_run(tmp_path, interpretation):
+def test_curves_are_bit_identical_to_nepso_run(tmp_path, interpretation, with_params):
     seed, function, runs, swarm, generations = 11, "griewank-paper", 2, 10, 8
-    text = scenario(seed, function, 5, runs, swarm, generations, interpretation, METHODS)
+    methods = METHODS if with_params else [(n, a, {}) for n, a, _ in METHODS]
+    text = scenario(seed, function, 5, runs, swarm, generations, interpretation, methods)
     curves = cli_curves(tmp_path, text)
-    assert len(curves) == len(METHODS) * runs
-    for name, alg, params in METHODS:
+    assert len(curves) == len(methods) * runs
+    for name, alg, params in methods:
         for r in range(runs):
             py = python_curve(seed, name, alg, params, r, function, swarm, generations, interpretation)
             cli = curves[(name, r)]

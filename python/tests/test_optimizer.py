@@ -19,11 +19,14 @@ TABLE5 = {
 }
 
 
-def make(method="nepso", dim=4, swarm=12, generations=15, seed=5, **kw):
+def make(method="nepso", dim=4, swarm=12, generations=15, seed=5, profile="literal", **kw):
+    # The literal profile unless told: one ask is the whole swarm and the
+    # initial swarm is generation 1, which the counting below assumes.
     params = dict(TABLE5[method])
     params.update(kw)
     return nepso.Optimizer(
-        method, [(-400.0, 400.0)] * dim, swarm=swarm, generations=generations, seed=seed, **params
+        method, [(-400.0, 400.0)] * dim, swarm=swarm, generations=generations, seed=seed,
+        profile=profile, **params
     )
 
 
@@ -78,17 +81,18 @@ def test_seed_changes_the_run_and_same_seed_repeats_it():
     assert make(seed=1).run(fn.sphere)[1] != make(seed=2).run(fn.sphere)[1]
 
 
+@pytest.mark.parametrize("profile", ["literal", "paper-fit"])
 @pytest.mark.parametrize("method", ["nepso", "canonical", "cmaes"])
 @pytest.mark.parametrize("between_ask_and_tell", [False, True])
-def test_pickle_resume_equals_uninterrupted(method, between_ask_and_tell):
+def test_pickle_resume_equals_uninterrupted(method, between_ask_and_tell, profile):
     f = fn.rastrigin
-    ref = make(method)
+    ref = make(method, profile=profile)
     curve_ref = []
     while not ref.done:
         ref.tell(f(ref.ask()))
         curve_ref.append(ref.best_f)
 
-    opt = make(method)
+    opt = make(method, profile=profile)
     curve = []
     for _ in range(6):
         opt.tell(f(opt.ask()))
@@ -136,8 +140,6 @@ def test_bad_input_gives_the_library_message():
         make(interpretation={"bounds": "sideways"})
     with pytest.raises(ValueError, match=r"velocity_clamp"):
         make(interpretation={"velocity_clamp": -1.0})
-    with pytest.raises(ValueError, match=r"field `k`: required"):
-        nepso.Optimizer("nepso", [(0, 1)], swarm=5, generations=2, seed=0, m=10)
     with pytest.raises(ValueError, match=r"field `alpha`: not used by algorithm Canonical"):
         make("canonical", alpha=1.0)
     with pytest.raises(ValueError, match=r"field `swarm`: got 1"):
@@ -146,8 +148,16 @@ def test_bad_input_gives_the_library_message():
         nepso.Optimizer("random", [(1, 0)], swarm=5, generations=2, seed=0)
     with pytest.raises(ValueError, match=r"bounds: a search box needs at least one dimension"):
         nepso.Optimizer("random", [], swarm=5, generations=2, seed=0)
+    with pytest.raises(ValueError, match=r"field `c1`: got NaN, which is not finite"):
+        make("canonical", c1=float("nan"))
+    with pytest.raises(ValueError, match=r"field `alpha`: got inf, which is not finite"):
+        make("variant1", alpha=float("inf"))
+    with pytest.raises(ValueError, match=r"unknown profile `paper_fit`"):
+        make(profile="paper_fit")
+    with pytest.raises(ValueError, match=r"`literal` given, but the interpretation names `paper-fit`"):
+        make(interpretation={"profile": "paper-fit"})
     with pytest.raises(TypeError):
-        nepso.Optimizer("random", [(0, 1)], swarm=5, generations=2)  # no seed
+        nepso.Optimizer("random", [(0, 1)], 5)  # the sizes are keyword arguments
 
 
 def test_misuse_is_an_exception_not_a_panic():
@@ -188,3 +198,37 @@ def test_run_seed_is_the_cli_derivation():
     for s, label, r in [(0, "NEPSO", 0), (8, "Canonical PSO", 3), (2**63, "x", 7)]:
         want = splitmix((splitmix(s ^ fnv(label)) + r) & ((1 << 64) - 1))
         assert nepso.run_seed(s, label, r) == want
+
+
+def test_every_parameter_has_the_papers_default():
+    b = fn.griewank_paper.bounds(10)
+    opt = nepso.Optimizer("nepso", b, seed=1)
+    assert opt.profile == nepso.DEFAULT_PROFILE == "paper-fit"
+    assert opt.method_config == dict(name="nepso", algorithm="nepso", swarm=30, generations=50, k=10, m=300)
+    _, best = opt.run(fn.griewank_paper)
+    # Paper-fit: the random swarm is generation 0, then 50 generations.
+    assert (opt.generation, opt.evaluations) == (51, 1530)
+    # The same as every default spelled out.
+    spelled = nepso.Optimizer(
+        "nepso", b, swarm=30, generations=50, seed=1, k=10, m=300, profile="paper-fit",
+        interpretation={"update": "asynchronous", "velocity_clamp": 0.5, "bounds": "reflect"},
+    )
+    assert spelled.run(fn.griewank_paper)[1] == best
+    # Literal is one argument away, and is another run.
+    lit = nepso.Optimizer("nepso", b, seed=1, profile="literal")
+    assert len(lit.interpretation) == 14  # every field, spelled out
+    assert lit.profile == "literal" and lit.interpretation["update"] == "synchronous"
+    assert lit.run(fn.griewank_paper)[1] != best
+    assert (lit.generation, lit.evaluations) == (50, 1500)
+    # The profile decides variant 1's alpha; c1 = c2 = 1.7 either way.
+    v1 = nepso.Optimizer("variant1", b, seed=1)
+    assert (v1.method_config["alpha"], v1.method_config["c1"], v1.method_config["c2"]) == (0.66, 1.7, 1.7)
+    assert nepso.Optimizer("variant1", b, profile="literal").method_config["alpha"] == 1.66
+    # A field beside the profile overrides it, and the profile is then custom.
+    own = nepso.Optimizer("nepso", b, interpretation={"bounds": "clip"})
+    assert own.interpretation["bounds"] == "clip" and own.profile is None
+    assert own.interpretation["update"] == "asynchronous"
+    # The seed's default is 0: the same call is the same run.
+    assert nepso.Optimizer("nepso", b).run(fn.griewank_paper)[1] == nepso.Optimizer(
+        "nepso", b, seed=0).run(fn.griewank_paper)[1]
+    assert sorted(nepso.profiles()) == ["literal", "paper-fit"]

@@ -139,6 +139,17 @@ macro_rules! interpretation_spec {
                 )*
             }
         }
+
+        /// Every field of `o` set, no profile: the table that spells `o`
+        /// out in full (`SwarmOptions` leaves `update` out at its default).
+        impl From<&SwarmOptions> for InterpretationSpec {
+            fn from(o: &SwarmOptions) -> Self {
+                InterpretationSpec {
+                    profile: None,
+                    $($field: Some(o.$field.clone()),)*
+                }
+            }
+        }
     };
 }
 
@@ -244,8 +255,15 @@ mod tests {
             "a field was added: list it"
         );
         let spec: InterpretationSpec = serde_json::from_value(json).unwrap();
+        assert_eq!(spec, InterpretationSpec::from(&o));
         for p in Profile::ALL {
             assert_eq!(spec.resolve(p), (p, o.clone()));
+            let full = serde_json::to_value(InterpretationSpec::from(&p.options())).unwrap();
+            assert_eq!(
+                full.as_object().unwrap().len(),
+                14,
+                "every field, update included"
+            );
         }
         // Fields left out keep the profile's value.
         let spec: InterpretationSpec =
