@@ -1,5 +1,5 @@
 # The two commands of the README. Both install what is missing first.
-.PHONY: deps reproduce test test-slurm lint bench pytest python extra bench-python bbob-quick bbob
+.PHONY: deps reproduce test test-slurm lint bench pytest python extra bench-python bbob-quick bbob-estimate bbob
 
 # The Python bindings (python/) are tested in this venv; the extension is
 # built by maturin into cargo's own target dir, so the library is compiled
@@ -76,11 +76,16 @@ bench-python: extra
 	  --rust $$(ls -t target/release/deps/optimisers-* | grep -v '\.d$$' | head -1)
 
 # BBOB through COCO: quick mode (4 functions, 2 instances, dims 2 and 5) and
-# the full experiment -> results/bbob/ (our three methods: about 6 min on the
-# loaded 2-core machine; nevergrad's PSO costs most: see results/bbob/README.md
-# for what was run and how long it took).
+# the full experiment in one go -> results/bbob/ (every method at 200 D,
+# our methods and CMA-ES at 1000 D, two processes at the study's priority;
+# `make bbob-estimate` times a fifteenth of it first; BBOB_ARGS=--resume
+# continues a stopped run). What it cost here: results/bbob/README.md.
+BBOB_ARGS ?=
 bbob-quick: extra
 	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py --quick --out target/bbob-quick --work target/bbob-quick-work
 
+bbob-estimate: extra
+	nice -n 19 $(EXTRA)/bin/python examples/python/bbob.py --estimate --jobs 2 --work target/bbob-estimate
+
 bbob: extra
-	nice -n 15 $(EXTRA)/bin/python examples/python/bbob.py
+	nice -n 19 $(EXTRA)/bin/python examples/python/bbob.py --jobs 2 $(BBOB_ARGS)
