@@ -441,4 +441,84 @@ mod tests {
         .unwrap();
         assert!(e.to_string().contains("field `k`"), "{e}");
     }
+
+    fn start(m: MethodConfig, dim: usize) -> Result<Session, SessionError> {
+        Session::new(
+            m,
+            SwarmOptions::default(),
+            Bounds::uniform(dim, -1.0, 1.0).unwrap(),
+            Direction::Minimize,
+            run_rng(1, "x", 0),
+        )
+    }
+
+    #[test]
+    fn sizes_above_the_limits_are_errors_naming_the_field() {
+        let field = |r: Result<Session, SessionError>| match r {
+            Err(SessionError::Config(e)) => (e.field, e.message),
+            Err(e) => panic!("not a configuration error: {e}"),
+            Ok(_) => panic!("accepted"),
+        };
+        let mut m = MethodConfig::table5(Algorithm::Canonical);
+        m.swarm = 1_000_000_000_000;
+        let (f, msg) = field(start(m, 3));
+        assert_eq!(f, "swarm");
+        assert!(msg.contains("above the maximum 1000000"), "{msg}");
+        let mut m = MethodConfig::table5(Algorithm::Canonical);
+        m.generations = 1_000_000_000_000_000;
+        assert_eq!(field(start(m, 3)).0, "generations");
+        let m = MethodConfig::table5(Algorithm::Variant3);
+        assert_eq!(field(start(m, limits::MAX_DIMENSION + 1)).0, "dimension");
+        if limits::machine_memory().is_some_and(|b| b < 4e12) {
+            let mut m = MethodConfig::table5(Algorithm::Canonical);
+            m.swarm = limits::MAX_SWARM;
+            let (f, msg) = field(start(m, limits::MAX_DIMENSION));
+            assert_eq!(f, "swarm");
+            assert!(msg.contains("of memory"), "{msg}");
+        }
+    }
+
+    #[test]
+    fn with_defaults_is_table5_under_paper_fit_and_the_initial_stream_is_paired_seeding() {
+        use crate::experiment::scenario::Seeding;
+        use crate::experiment::seeding::start_job;
+        use rand::SeedableRng;
+        let f = by_name("griewank", 5).unwrap();
+        let s = Session::with_defaults(
+            Algorithm::Nepso,
+            f.bounds().clone(),
+            Direction::Minimize,
+            SearchRng::seed_from_u64(1),
+        )
+        .unwrap();
+        assert_eq!(
+            s.method(),
+            &MethodConfig::paper(Algorithm::Nepso, Profile::PaperFit)
+        );
+        assert_eq!(s.options(), &Profile::PaperFit.options());
+        // A paired run: the initial swarm from init_seed, the rest from the
+        // run stream, exactly as the runner starts job (seed 9, run 2).
+        let method = MethodConfig::paper(Algorithm::Nepso, Profile::PaperFit);
+        let options = Profile::PaperFit.options();
+        let b = f.bounds().clone();
+        let solver = build_solver(&method, &options).unwrap();
+        let (mut state, mut rng) =
+            start_job(solver.as_ref(), f.as_ref(), &method, Seeding::Paired, 9, 2);
+        let init = crate::seed::init_rng(9, 2, method.swarm, b.lower(), b.upper());
+        let rng_s = run_rng(9, &method.name, 2);
+        let mut s =
+            Session::with_initial_stream(method, options, b, Direction::Minimize, init, rng_s)
+                .unwrap();
+        assert_eq!(s.state(), &state);
+        while !s.is_done() {
+            let xs = s.ask().unwrap();
+            let v: Vec<f64> = xs.iter().map(|x| f.cost(x)).collect();
+            s.tell(&v).unwrap();
+            let ys = solver.ask(&mut state, &mut rng);
+            assert_eq!(xs, ys);
+            let e = ys.iter().map(|y| Evaluation::new(f.cost(y))).collect();
+            solver.tell(&mut state, e, &mut rng);
+        }
+        assert_eq!(s.state(), &state);
+    }
 }
