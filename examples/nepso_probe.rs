@@ -1,5 +1,7 @@
 //! Probe (not a result of record): run one method many times for `perf`.
 //! `cargo run --release --example nepso_probe -- ALGORITHM RUNS`
+//! It runs the literal profile, the configuration of the `optimisers`
+//! benchmark it is profiled against.
 use nepso::functions::by_name;
 use nepso::optim::{build_solver, run_to_end, Algorithm, MethodConfig, SwarmOptions};
 fn main() {

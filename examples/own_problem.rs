@@ -3,7 +3,7 @@
 //! `cargo run --release --example own_problem`
 
 use nepso::optim::{
-    build_solver, run_to_end, Algorithm, Bounds, Direction, MethodConfig, Problem, SwarmOptions,
+    build_solver, run_to_end, Algorithm, Bounds, Direction, MethodConfig, Problem, Profile,
 };
 use nepso::seed::run_rng;
 
@@ -29,9 +29,11 @@ fn main() -> anyhow::Result<()> {
         bounds: Bounds::uniform(5, -10.0, 10.0)?,
     };
     // Table 5's NEPSO settings (swarm 30, 50 generations, K = 10, M = 300)
-    // under the documented default interpretation.
-    let method = MethodConfig::table5(Algorithm::Nepso);
-    let solver = build_solver(&method, &SwarmOptions::default())?;
+    // under the default profile, paper-fit (the reading that reproduces
+    // the paper's tables best); `Profile::Literal` is the paper as printed.
+    let profile = Profile::default();
+    let method = MethodConfig::paper(Algorithm::Nepso, profile);
+    let solver = build_solver(&method, &profile.options())?;
     let mut rng = run_rng(1, &method.name, 0);
     let state = run_to_end(solver.as_ref(), &problem, &mut rng, |s| {
         if let Some(best) = &s.progress.best {

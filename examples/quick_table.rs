@@ -2,26 +2,28 @@
 //! with Table 5 settings, mean best over a few seeds per method.
 //!
 //! `cargo run --release --example quick_table -- [runs] [key=value ...]`
-//! where `key=value` are `[interpretation]` options in TOML syntax, e.g.
-//! `sampling='"around_entries"'`.
+//! where `key=value` are `[interpretation]` fields in TOML syntax, e.g.
+//! `sampling='"around_entries"'` or `profile='"literal"'`. The profile is
+//! the default one, paper-fit, unless one is named.
 
 use nepso::functions::{by_name, default_dim};
 use nepso::optim::config::Algorithm;
-use nepso::optim::{build_solver, run_to_end, MethodConfig, SwarmOptions};
+use nepso::optim::{build_solver, run_to_end, InterpretationSpec, MethodConfig, Profile};
 use nepso::seed::run_rng;
 
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
     let runs: u64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(10);
     let toml_text: String = args.map(|a| format!("{a}\n")).collect();
-    let options: SwarmOptions = toml::from_str(&toml_text)?;
-    println!("runs = {runs}, options = {options:?}");
+    let spec: InterpretationSpec = toml::from_str(&toml_text)?;
+    let (profile, options) = spec.resolve(Profile::default());
+    println!("runs = {runs}, profile = {profile}, options = {options:?}");
     let algs = Algorithm::ALL;
     for func in ["rosenbrock-paper", "sphere", "griewank-paper", "rastrigin"] {
         let f = by_name(func, default_dim(func)?)?;
         println!("\n{func}");
         for alg in algs {
-            let m = MethodConfig::table5(alg);
+            let m = MethodConfig::paper(alg, profile);
             let solver = build_solver(&m, &options)?;
             let mut sum = 0.0;
             // Bests that are exactly 0.0: on these functions that means a

@@ -33,15 +33,20 @@ METHODS = {
 }
 
 
+# The literal profile: the configuration of the Rust `optimisers`
+# benchmark this compares with (the package's default is paper-fit).
+PROFILE = "literal"
+
+
 def ours(alg, params, seed):
     # run() with a nepso.functions function: the loop stays in Rust.
-    opt = nepso.Optimizer(alg, BOUNDS, swarm=30, generations=50, seed=seed, **params)
+    opt = nepso.Optimizer(alg, BOUNDS, swarm=30, generations=50, seed=seed, profile=PROFILE, **params)
     return opt.run(F)[1]
 
 
 def ours_ask_tell(alg, params, seed):
     # The user's own loop in Python: ask, a Python callable, tell.
-    opt = nepso.Optimizer(alg, BOUNDS, swarm=30, generations=50, seed=seed, **params)
+    opt = nepso.Optimizer(alg, BOUNDS, swarm=30, generations=50, seed=seed, profile=PROFILE, **params)
     while not opt.done:
         x = opt.ask()
         opt.tell(F(x))

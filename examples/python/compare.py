@@ -2,12 +2,15 @@
 nevergrad's PSO at the same budget on the paper's four functions.
 
 Budget: the paper's Table 5, 30 particles x 50 generations = 1500
-evaluations per run. Prints one table: mean best over the runs and the
-time per run (ms of this thread's CPU time, the whole run including
-Python; CPU time rather than wall time, so that other jobs on the machine
-do not count).
+evaluations per run. Our methods run with the package's defaults: Table
+5's parameters under the paper-fit profile (the random swarm is then an
+extra generation 0: 1530 evaluations); `--profile literal` runs the paper
+as printed (1500). Prints one table: mean best over the runs and the time
+per run (ms of this thread's CPU time, the whole run including Python;
+CPU time rather than wall time, so that other jobs on the machine do not
+count).
 
-    python examples/python/compare.py [--runs 10] [--seed 1]
+    python examples/python/compare.py [--runs 10] [--seed 1] [--profile literal]
 
 pyswarms and nevergrad are optional (pip install pyswarms nevergrad); the
 rows of what is not installed are left out and said so.
@@ -28,21 +31,21 @@ BUDGET = SWARM * GENERATIONS
 # The paper's four problems, in its dimensions and boxes (eqs. 23-26).
 PROBLEMS = [("rosenbrock-paper", 2), ("sphere", 3), ("griewank-paper", 10), ("rastrigin", 10)]
 
+# Every parameter is the package's default (Table 5: swarm 30, 50
+# generations, c1 = c2 = 1.7, K = 10, M = 300, variant 1's alpha the
+# profile's).
 OURS = [
-    ("NEPSO", "nepso", dict(k=10, m=300)),
-    ("Canonical PSO", "canonical", dict(c1=1.7, c2=1.7)),
-    ("PSO Variant 1", "variant1", dict(c1=1.7, c2=1.7, alpha=1.66)),
-    ("PSO Variant 2", "variant2", dict(c1=1.7, c2=1.7)),
-    ("PSO Variant 3", "variant3", dict()),
+    ("NEPSO", "nepso"),
+    ("Canonical PSO", "canonical"),
+    ("PSO Variant 1", "variant1"),
+    ("PSO Variant 2", "variant2"),
+    ("PSO Variant 3", "variant3"),
 ]
 
 
-def ours(alg, params):
+def ours(alg, profile):
     def run(f, bounds, seed):
-        opt = nepso.Optimizer(
-            alg, bounds, swarm=SWARM, generations=GENERATIONS, seed=seed, **params
-        )
-        return opt.run(f)[1]
+        return nepso.Optimizer(alg, bounds, seed=seed, profile=profile).run(f)[1]
 
     return run
 
@@ -98,9 +101,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--runs", type=int, default=10)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--profile", choices=nepso.profiles(), default=nepso.DEFAULT_PROFILE,
+                    help="the profile of our methods (default: the package's, paper-fit)")
     args = ap.parse_args()
 
-    methods = [(name, ours(alg, params)) for name, alg, params in OURS]
+    methods = [(f"{name} ({args.profile})", ours(alg, args.profile)) for name, alg in OURS]
     missing = []
     for name, make in [
         ("pyswarms GlobalBestPSO (w 0.7)", pyswarms_gbest),
@@ -109,7 +114,11 @@ def main():
         run = make()
         (methods.append((name, run)) if run else missing.append(name))
 
-    print(f"budget {BUDGET} evaluations per run ({SWARM} x {GENERATIONS}), {args.runs} runs each")
+    # Under paper-fit the random swarm is an extra generation 0 (30 more
+    # evaluations than the other libraries get).
+    ours_evals = SWARM * (GENERATIONS + 1) if args.profile == "paper-fit" else BUDGET
+    print(f"budget {BUDGET} evaluations per run ({SWARM} x {GENERATIONS}; ours under {args.profile}: "
+          f"{ours_evals}), {args.runs} runs each")
     head = f"{'method':<32}" + "".join(f"{p} {d}D".rjust(26) for p, d in PROBLEMS)
     print(head)
     print(f"{'':<32}" + "".join("mean best    ms/run".rjust(26) for _ in PROBLEMS))
