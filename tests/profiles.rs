@@ -254,3 +254,35 @@ fn the_profile_is_a_sweep_axis() {
         assert_eq!(s.methods[0].alpha, Some(profile.variant1_alpha()));
     }
 }
+
+/// Every results folder (those of sweeps included) keeps the scenario text
+/// it was run from: parsed by today's code it must still give the stored
+/// hash, or a resume or merge of that folder would refuse it (and a changed
+/// parse would mean the committed numbers no longer describe the file).
+#[test]
+fn every_results_folder_parses_to_its_stored_hash() {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.file_name().is_some_and(|n| n == "scenario.hash") {
+                out.push(p);
+            }
+        }
+    }
+    let mut hashes = Vec::new();
+    walk(&root().join("results"), &mut hashes);
+    assert!(hashes.len() > 20, "{}", hashes.len());
+    for h in hashes {
+        let dir = h.parent().unwrap();
+        let text = std::fs::read_to_string(dir.join("scenario.toml")).unwrap();
+        let s = LoadedScenario::from_text(&dir.join("scenario.toml"), text).unwrap();
+        assert_eq!(
+            s.content_hash(),
+            std::fs::read_to_string(&h).unwrap().trim(),
+            "{}",
+            dir.display()
+        );
+    }
+}
