@@ -263,12 +263,29 @@ pub fn estimate(readings: &[FolderReading]) -> Result<Estimate> {
     let all: Vec<f64> = per_reading.iter().flatten().copied().collect();
     let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let mean_slice_s = mean(&all);
+    // A reading with no finished slice is estimated from the readings it is
+    // made of (`A@paper-fit` from A, `A+B` from A and B), else the overall
+    // mean: the stage-2 readings of the screen cost what their parts cost.
+    let by_name = |name: &str| {
+        readings
+            .iter()
+            .position(|r| r.spec.name == name)
+            .and_then(|j| mean(&per_reading[j]))
+    };
+    let guess = |i: usize, m: f64| {
+        mean(&per_reading[i]).unwrap_or_else(|| {
+            let stem = readings[i].spec.name.split('@').next().unwrap_or_default();
+            let parts: Vec<f64> = stem.split('+').filter_map(by_name).collect();
+            mean(&parts).unwrap_or(m)
+        })
+    };
     let pending_s = mean_slice_s.map(|m| {
         slices
             .iter()
             .filter(|&&(run, i)| !slice_done(&readings[i], run))
-            .map(|&(_, i)| mean(&per_reading[i]).unwrap_or(m))
-            .sum()
+            .map(|&(_, i)| guess(i, m))
+            // An empty float sum is -0.0; start at +0.0 so "0.0 h" prints.
+            .fold(0.0, |a, b| a + b)
     });
     Ok(Estimate {
         total: slices.len(),
