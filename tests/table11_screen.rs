@@ -224,6 +224,20 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
             .collect::<Vec<_>>()
             .join("\n")
     ));
+    // Loading the screen again at its own 2 runs (as `--score-only` or the
+    // next stage do) keeps the grown reading's third seed: a folder never
+    // shrinks.
+    let readings = folder_readings(&sw, &out, None).unwrap();
+    let base = readings.iter().find(|r| r.spec.name == "base").unwrap();
+    assert_eq!(base.exp.scenario().experiment.runs, 3);
+    let again = run_folders(&readings, &FolderOptions::default()).unwrap();
+    assert_eq!((again.finished, again.total), (5, 5));
+    assert_eq!(
+        grown,
+        std::fs::read_to_string(base.dir.join("curves.csv")).unwrap()
+    );
+    let other = readings.iter().find(|r| r.spec.name != "base").unwrap();
+    assert_eq!(other.exp.scenario().experiment.runs, 2);
 }
 
 #[test]

@@ -20,6 +20,7 @@ use crate::experiment::runner::{self, stop_requested, RunOptions, RunOutcome};
 use crate::experiment::scenario::ScenarioError;
 use crate::experiment::setup::Experiment;
 use crate::experiment::store::{self, OutDir, RunRecord};
+use crate::experiment::LoadedScenario;
 use crate::experiment::Selection;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -90,12 +91,54 @@ pub fn folder_readings(
     readings
         .into_iter()
         .map(|spec| {
-            let exp = Experiment::build(sweep.instantiate(&spec, 0)?)?;
             let dir = reading_dir(out, &spec.name);
+            let mut loaded = sweep.instantiate(&spec, 0)?;
+            if let Some(more) = stored_larger_run_count(&dir, &loaded)? {
+                loaded = with_runs(&loaded, more)?;
+            }
+            let exp = Experiment::build(loaded)?;
             adopt_other_run_count(&dir, &exp)?;
             Ok(FolderReading { dir, spec, exp })
         })
         .collect()
+}
+
+/// The run count of a reading's folder when it holds this scenario with
+/// *more* runs than asked for (a leader given more seeds with `--runs`):
+/// a folder never shrinks, so the seeds already paid for stay, whatever
+/// later command loads the sweep (`--score-only`, the next stage). Delete
+/// the folder to run fewer.
+fn stored_larger_run_count(dir: &Path, loaded: &LoadedScenario) -> Result<Option<usize>> {
+    let out = OutDir::new(dir);
+    if out.stored_hash()?.is_none() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(out.scenario_path())
+        .with_context(|| format!("reading {}", out.scenario_path().display()))?;
+    let old = LoadedScenario::from_text(&out.scenario_path(), text)?;
+    let (asked, stored) = (
+        loaded.scenario.experiment.runs,
+        old.scenario.experiment.runs,
+    );
+    let mut same = old.scenario;
+    same.experiment.runs = asked;
+    Ok((stored > asked && same == loaded.scenario).then_some(stored))
+}
+
+/// `loaded` with `experiment.runs` replaced (text and parse, so the content
+/// hash is the one a file with that count has).
+fn with_runs(loaded: &LoadedScenario, runs: usize) -> Result<LoadedScenario> {
+    let mut t: toml::Table = toml::from_str(&loaded.text)?;
+    let exp = t
+        .entry("experiment")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    if let toml::Value::Table(e) = exp {
+        e.insert("runs".into(), toml::Value::Integer(runs as i64));
+    }
+    Ok(LoadedScenario::from_text(
+        &loaded.path,
+        toml::to_string(&t)?,
+    )?)
 }
 
 /// A reading's folder that holds the same scenario with another number of
