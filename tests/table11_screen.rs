@@ -123,7 +123,7 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
         csv.lines().next().unwrap(),
         "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,\
          max_final,first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,\
-         mannwhitney_p,shape,baselines_under_eq27,table11_fit"
+         mannwhitney_p,mcnemar_p,shape,baselines_under_eq27,table11_fit"
     );
     assert_eq!(csv.lines().count(), 1 + 2 * 5);
     let out = a.path().join("out");

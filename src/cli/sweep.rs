@@ -186,9 +186,12 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
     write_table11(sw, out, &readings)
 }
 
+/// How many readings the Table 11 figure shows.
+const FIGURE_TOP: usize = 12;
+
 /// The Table 11 score of the finished runs: `<out>.csv` (one row per
-/// reading and method, in rank order) and `<out>-power.csv`; the ranking
-/// as Markdown on stdout.
+/// reading and method, in rank order), `<out>-power.csv` and the figure
+/// `<out>-eq28.svg/.png`; the ranking as Markdown on stdout.
 fn write_table11(
     sw: &Sweep,
     out: &Path,
@@ -206,13 +209,23 @@ fn write_table11(
     let power = PathBuf::from(format!("{}-power.csv", out.display()));
     let seeds = sw.spec.runs.unwrap_or(1);
     crate::experiment::store::write_atomic(&power, table11::power_csv(seeds).as_bytes())?;
+    let figure = PathBuf::from(format!("{}-eq28", out.display()));
+    crate::plot::eq28_rates(
+        &figure,
+        &format!(
+            "{}: eq. 28 rate per method, best {FIGURE_TOP} readings",
+            sw.spec.name.as_deref().unwrap_or("sweep")
+        ),
+        &table11::rate_groups(&scores, FIGURE_TOP),
+    )?;
     print!("{}", table11::table_markdown(&scores));
     eprintln!(
-        "{} of {} readings have finished runs -> {} and {}",
+        "{} of {} readings have finished runs -> {}, {} and {}.svg/.png",
         scores.len(),
         readings.len(),
         table.display(),
-        power.display()
+        power.display(),
+        figure.display()
     );
     Ok(())
 }

@@ -1,5 +1,10 @@
 //! Convergence figures (Figs. 11–14 and 17): the mean best fitness per
-//! generation, one line per method, as SVG and PNG.
+//! generation, one line per method, as SVG and PNG; and the Table 11
+//! figure of eq. 28 rates per reading ([`eq28_rates`]).
+
+mod rates;
+
+pub use rates::{eq28_rates, RateGroup};
 
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;

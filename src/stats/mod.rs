@@ -2,9 +2,14 @@
 //! and the paired comparison of two methods run on the same seeds
 //! (`experiment.seeding = "paired"`): the mean difference, its standard
 //! error, and the two-sided Wilcoxon signed-rank p-value; two independent
-//! samples in [`two_sample`] (Fisher's exact test, Mann–Whitney U, power).
+//! samples in [`two_sample`] (Fisher's exact test, Mann–Whitney U, power);
+//! success counts in [`proportions`] (exact McNemar on paired seeds, the
+//! Wilson interval).
 
+pub mod proportions;
 pub mod two_sample;
+
+pub use proportions::{mcnemar_exact_greater, wilson_interval};
 
 pub use two_sample::{
     fisher_detectable_rate, fisher_exact_greater, fisher_power, mann_whitney_greater,

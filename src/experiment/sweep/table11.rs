@@ -15,13 +15,18 @@
 //! Only the runs finished for *every* method of a reading are used, so the
 //! methods of a row are compared on the same seeds; the `seeds` column says
 //! how many. Per method row it also gives the one-sided Fisher exact test
-//! of NEPSO's eq. 28 count against that method's and the one-sided
-//! Mann–Whitney test of NEPSO's final values against that method's.
+//! of NEPSO's eq. 28 count against that method's, the one-sided
+//! Mann–Whitney test of NEPSO's final values against that method's, and
+//! (the seeds being paired) the exact McNemar test of the eq. 28 outcomes
+//! seed by seed.
 
 use super::folders::{finished_records, FolderReading};
 use crate::experiment::store::RunRecord;
 use crate::optim::{Algorithm, Profile};
-use crate::stats::{fisher_detectable_rate, fisher_exact_greater, mann_whitney_greater, Describe};
+use crate::stats::{
+    fisher_detectable_rate, fisher_exact_greater, mann_whitney_greater, mcnemar_exact_greater,
+    Describe,
+};
 use anyhow::Result;
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -64,7 +69,8 @@ pub struct MethodScore {
     pub method: String,
     /// Whether it is NEPSO (the method the claim is about).
     pub is_nepso: bool,
-    /// The runs, in run order.
+    /// The runs, in run order: `runs[i]` of every method of a reading is
+    /// the same run (seed) of the block.
     pub runs: Vec<RunEnd>,
     /// The paper's value (Table 11), if given.
     pub paper: Option<f64>,
@@ -179,6 +185,20 @@ impl ReadingScore {
             )
         })
     }
+    /// The exact one-sided McNemar p of NEPSO's eq. 28 outcomes against
+    /// `m`'s on the same seeds (the seeds are paired: run r of both
+    /// methods starts from seed r). Reported beside Fisher's test, which
+    /// the protocol fixed as the decisive one before the runs.
+    pub fn mcnemar_p(&self, m: &MethodScore) -> Option<f64> {
+        let n = self.nepso()?;
+        if m.is_nepso || m.runs.is_empty() || m.runs.len() != n.runs.len() {
+            return None;
+        }
+        let pairs = || n.runs.iter().zip(&m.runs);
+        let b = pairs().filter(|(x, y)| x.eq28 && !y.eq28).count();
+        let c = pairs().filter(|(x, y)| !x.eq28 && y.eq28).count();
+        Some(mcnemar_exact_greater(b as u64, c as u64))
+    }
     /// The one-sided Mann–Whitney p of NEPSO's final values against `m`'s.
     pub fn mannwhitney_p(&self, m: &MethodScore) -> Option<f64> {
         let n = self.nepso()?;
@@ -231,10 +251,13 @@ pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingSc
     };
     let mut methods = Vec::with_capacity(n_methods);
     for (mi, m) in s.methods.iter().enumerate() {
-        let recs: Vec<&RunRecord> = records
+        let mut recs: Vec<&RunRecord> = records
             .iter()
             .filter(|rec| rec.method_index == mi && runs.contains(&rec.run))
             .collect();
+        // Run order, the same for every method: runs[i] of two methods
+        // started from the same seed (the McNemar test pairs them).
+        recs.sort_by_key(|rec| rec.run);
         let best_gait = match (replay, r.exp.problem.biped()) {
             (true, Some(b)) => recs
                 .iter()
@@ -293,7 +316,7 @@ pub fn table_csv(scores: &[ReadingScore]) -> String {
     let mut s = String::from(
         "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,max_final,\
          first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,mannwhitney_p,\
-         shape,baselines_under_eq27,table11_fit\n",
+         mcnemar_p,shape,baselines_under_eq27,table11_fit\n",
     );
     for (rank, &i) in ranking(scores).iter().enumerate() {
         let r = &scores[i];
@@ -301,7 +324,7 @@ pub fn table_csv(scores: &[ReadingScore]) -> String {
             let d = Describe::of(&m.finals());
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 rank + 1,
                 field(&r.reading),
                 field(&r.fields),
@@ -319,6 +342,7 @@ pub fn table_csv(scores: &[ReadingScore]) -> String {
                 opt(m.paper),
                 opt(r.fisher_p(m)),
                 opt(r.mannwhitney_p(m)),
+                opt(r.mcnemar_p(m)),
                 num(r.shape()),
                 r.baselines_under_eq27(),
                 num(r.table11_fit()),
@@ -327,6 +351,42 @@ pub fn table_csv(scores: &[ReadingScore]) -> String {
     }
     s
 }
+
+/// The Table 11 figure's groups: the paper's row (each method's Table 11
+/// value read as one run: in eq. 28 when it is above C_add = 20, which
+/// only NEPSO's 47.92 is), then the `top` best readings in rank order.
+pub fn rate_groups(scores: &[ReadingScore], top: usize) -> Vec<crate::plot::RateGroup> {
+    let mut groups = Vec::new();
+    if let Some(first) = scores.first() {
+        groups.push(crate::plot::RateGroup {
+            label: "paper, Table 11 (one search each)".into(),
+            bars: first
+                .methods
+                .iter()
+                .map(|m| {
+                    let stood = m.paper.is_some_and(|p| p > PAPER_EQ28_ABOVE);
+                    (m.method.clone(), u64::from(stood), 1)
+                })
+                .collect(),
+        });
+    }
+    for &i in ranking(scores).iter().take(top) {
+        let r = &scores[i];
+        groups.push(crate::plot::RateGroup {
+            label: format!("{} ({} seeds)", r.reading, r.seeds()),
+            bars: r
+                .methods
+                .iter()
+                .map(|m| (m.method.clone(), m.eq28_runs() as u64, m.runs.len() as u64))
+                .collect(),
+        });
+    }
+    groups
+}
+
+/// A Table 11 value above this is eq. 28's (a robot that stood T_pre
+/// scores at least C_add = 20 there); the paper prints values only.
+pub const PAPER_EQ28_ABOVE: f64 = 20.0;
 
 /// The readings in rank order as a Markdown table: eq. 28 counts per
 /// method (NEPSO first), medians, and the three scores.
@@ -532,6 +592,11 @@ mod tests {
         assert!((r.fisher_p(v3).unwrap() - 1.0 / 6.0).abs() < 1e-15);
         assert!((r.mannwhitney_p(v3).unwrap() - 1.0 / 6.0).abs() < 1e-15);
         assert_eq!(r.fisher_p(&r.methods[2]), None);
+        // McNemar, seed by seed: against V3 both seeds go to NEPSO (1/4);
+        // against C only seed 0 does (C stood on seed 1 too): 1/2.
+        assert_eq!(r.mcnemar_p(v3), Some(0.25));
+        assert_eq!(r.mcnemar_p(&r.methods[0]), Some(0.5));
+        assert_eq!(r.mcnemar_p(&r.methods[2]), None);
         assert_eq!(r.methods[2].first_eq28_median(), Some(7.0));
         assert_eq!(r.methods[1].first_eq28_median(), None);
     }
