@@ -1,12 +1,16 @@
 //! Time per run of each method on Griewank-10D (eq. 25, the paper's Table 8
 //! problem), 30 particles x 50 generations, measured side by side in one
 //! process: the methods are interleaved, each round times a batch of runs
-//! per method, and the medians over rounds are printed with the NEPSO /
-//! canonical PSO ratio (the paper's is 19864.479 / 5599.437 = 3.55).
+//! per method, and the medians over rounds are printed. A run is timed
+//! whole (no clock inside); its evaluations are timed apart by replaying
+//! the positions it asked for, so "without f()" is the whole run less the
+//! replay. The ratios of issue 16 follow, each from this one run: the
+//! canonical PSO's swarm time / its evaluation time, NEPSO / canonical PSO
+//! (the paper's is 19864.479 / 5599.437 = 3.55), e_best per particle / per
+//! swarm, and asynchronous / synchronous NEPSO (one ask per particle).
 //!
-//! Also asynchronous NEPSO (`update = "asynchronous"`, one ask per
-//! particle) against synchronous NEPSO (target <= 1.2), and the sweep's
-//! throughput: readings per second of a small sweep on Tables 6-9.
+//! Then the sweep's throughput: readings per second of a small sweep on
+//! Tables 6-9.
 //!
 //! `cargo bench --bench optimisers [-- rounds batch]`
 
@@ -62,6 +66,20 @@ fn timed_run(
     (thread_cpu_seconds() - start, eval, best)
 }
 
+/// Every ask of one run (seeded as in [`timed_run`]), for the replay.
+fn record_asks(solver: &dyn Solver, problem: &dyn Problem, seed: u64) -> Vec<Vec<Vec<f64>>> {
+    let mut rng = run_rng(7, "bench", seed);
+    let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
+    let mut asks = Vec::new();
+    while !solver.is_done(&state) {
+        let xs = solver.ask(&mut state, &mut rng);
+        let evals = problem.evaluate_batch(&xs);
+        asks.push(xs);
+        solver.tell(&mut state, evals, &mut rng);
+    }
+    asks
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -105,10 +123,24 @@ fn main() {
         build_solver(&nepso, &asynchronous).expect("valid"),
     ));
 
+    // The positions every run asks for, recorded once outside the timing:
+    // replaying their evaluations times f() alone, with no clock inside a
+    // run (`split` costs two syscalls per ask, which is charged to the
+    // solver and is large for the asynchronous update).
+    let recorded: Vec<Vec<Vec<Vec<Vec<f64>>>>> = methods
+        .iter()
+        .map(|(_, solver)| {
+            (0..batch)
+                .map(|r| record_asks(solver.as_ref(), problem.as_ref(), r))
+                .collect()
+        })
+        .collect();
+
     let mut total: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     let mut own: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
-    // Whole-run times without the per-ask clock (for the asynchronous ratio).
+    // Whole-run times without the per-ask clock, and the replayed f() time.
     let mut whole: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
+    let mut replay: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     let mut sink = 0.0;
     for round in 0..=rounds {
         for (j, (_, solver)) in methods.iter().enumerate() {
@@ -122,11 +154,19 @@ fn main() {
                 w += tw;
                 sink += best;
             }
+            let start = thread_cpu_seconds();
+            for asks in &recorded[j] {
+                for xs in asks {
+                    sink += problem.evaluate_batch(xs)[0].value;
+                }
+            }
+            let f = thread_cpu_seconds() - start;
             // Round 0 warms caches and the allocator; it is not recorded.
             if round > 0 {
                 total[j].push(t * 1e6 / batch as f64);
                 own[j].push((t - e) * 1e6 / batch as f64);
                 whole[j].push(w * 1e6 / batch as f64);
+                replay[j].push(f * 1e6 / batch as f64);
             }
         }
     }
@@ -136,31 +176,48 @@ fn main() {
         "Griewank-10D (eq. 25), 30 particles x 50 generations; thread CPU time, median of {rounds} rounds x {batch} runs"
     );
     println!(
-        "  {:<32} {:>12} {:>14}",
-        "method", "us/run", "us/run w/o f()"
+        "  {:<32} {:>10} {:>10} {:>10}   {:>10} {:>10}",
+        "method", "us/run", "f() us", "w/o f()", "clocked", "w/o f()"
     );
+    // Medians of (whole run, replayed f(), whole - f(), clocked run, clocked
+    // run - clocked f()).
     let mut med = Vec::new();
     for (j, (name, _)) in methods.iter().enumerate() {
-        let m = median(&mut total[j]);
-        let o = median(&mut own[j]);
-        med.push((m, o));
-        println!("  {name:<32} {m:>12.1} {o:>14.1}");
+        let m = median(&mut whole[j]);
+        let f = median(&mut replay[j]);
+        let ct = median(&mut total[j]);
+        let co = median(&mut own[j]);
+        med.push((m, f, m - f));
+        println!(
+            "  {name:<32} {m:>10.1} {f:>10.1} {:>10.1}   {ct:>10.1} {co:>10.1}",
+            m - f
+        );
     }
-    let (c, co) = med[0];
     println!(
-        "  ratio NEPSO / canonical PSO, e_best per swarm (default): {:.2} per run, {:.2} without evaluations  (target <= 1.5; paper 3.55)",
-        med[4].0 / c,
-        med[4].1 / co
+        "  (us/run: whole run, no clock inside; f(): the run's evaluations replayed; \
+         clocked: a clock around every evaluate_batch, as before issue 16)"
+    );
+    let (canon, nep, particle, asynchronous) = (med[0], med[4], med[7], med[8]);
+    println!("ratios (one run of this benchmark; targets of issue 16):");
+    println!(
+        "  canonical PSO, swarm / f():                   {:.2}  (target <= 0.2)",
+        canon.2 / canon.1
     );
     println!(
-        "  ratio NEPSO / canonical PSO, e_best per particle:        {:.2} per run, {:.2} without evaluations",
-        med[7].0 / c,
-        med[7].1 / co
+        "  NEPSO / canonical PSO per run:                {:.2}  (target <= 1.5; paper 3.55)",
+        nep.0 / canon.0
     );
-    let (wa, ws) = (median(&mut whole[8]), median(&mut whole[4]));
     println!(
-        "  ratio NEPSO asynchronous / synchronous:                  {:.2} per run ({wa:.1} / {ws:.1} us, timed whole, no per-ask clock)  (target <= 1.2)",
-        wa / ws
+        "  NEPSO / canonical PSO without evaluations:    {:.2}  (target <= 2.0)",
+        nep.2 / canon.2
+    );
+    println!(
+        "  NEPSO e_best per particle / per swarm:        {:.2}  (target <= 4)",
+        particle.0 / nep.0
+    );
+    println!(
+        "  NEPSO asynchronous / synchronous per run:     {:.2}  (target <= 1.2)",
+        asynchronous.0 / nep.0
     );
     sweep_throughput();
 }
