@@ -50,32 +50,33 @@ fn timed_run(
     let mut eval = 0.0;
     let mut rng = run_rng(7, "bench", seed);
     let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
+    let (mut xs, mut evals) = (Vec::new(), Vec::new());
     while !solver.is_done(&state) {
-        let xs = solver.ask(&mut state, &mut rng);
-        let evals = if split {
+        solver.ask_into(&mut state, &mut rng, &mut xs);
+        if split {
             let t = thread_cpu_seconds();
-            let e = problem.evaluate_batch(&xs);
+            problem.evaluate_rows(&xs, &mut evals);
             eval += thread_cpu_seconds() - t;
-            e
         } else {
-            problem.evaluate_batch(&xs)
-        };
-        solver.tell(&mut state, evals, &mut rng);
+            problem.evaluate_rows(&xs, &mut evals);
+        }
+        solver.tell(&mut state, &evals, &mut rng);
     }
     let best = state.progress.best.map_or(0.0, |b| b.evaluation.value);
     (thread_cpu_seconds() - start, eval, best)
 }
 
 /// Every ask of one run (seeded as in [`timed_run`]), for the replay.
-fn record_asks(solver: &dyn Solver, problem: &dyn Problem, seed: u64) -> Vec<Vec<Vec<f64>>> {
+fn record_asks(solver: &dyn Solver, problem: &dyn Problem, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = run_rng(7, "bench", seed);
     let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
-    let mut asks = Vec::new();
+    let (mut asks, mut evals) = (Vec::new(), Vec::new());
     while !solver.is_done(&state) {
-        let xs = solver.ask(&mut state, &mut rng);
-        let evals = problem.evaluate_batch(&xs);
+        let mut xs = Vec::new();
+        solver.ask_into(&mut state, &mut rng, &mut xs);
+        problem.evaluate_rows(&xs, &mut evals);
         asks.push(xs);
-        solver.tell(&mut state, evals, &mut rng);
+        solver.tell(&mut state, &evals, &mut rng);
     }
     asks
 }
@@ -127,7 +128,7 @@ fn main() {
     // replaying their evaluations times f() alone, with no clock inside a
     // run (`split` costs two syscalls per ask, which is charged to the
     // solver and is large for the asynchronous update).
-    let recorded: Vec<Vec<Vec<Vec<Vec<f64>>>>> = methods
+    let recorded: Vec<Vec<Vec<Vec<f64>>>> = methods
         .iter()
         .map(|(_, solver)| {
             (0..batch)
@@ -155,9 +156,11 @@ fn main() {
                 sink += best;
             }
             let start = thread_cpu_seconds();
+            let mut evals = Vec::new();
             for asks in &recorded[j] {
                 for xs in asks {
-                    sink += problem.evaluate_batch(xs)[0].value;
+                    problem.evaluate_rows(xs, &mut evals);
+                    sink += evals[0].value;
                 }
             }
             let f = thread_cpu_seconds() - start;

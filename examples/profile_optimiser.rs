@@ -45,13 +45,14 @@ fn main() {
     let problem = by_name("griewank-paper", 10).expect("griewank-paper exists");
     let solver = build_solver(&MethodConfig::table5(alg), &options).expect("table 5 is valid");
     let mut sum = 0.0;
+    let (mut xs, mut evals) = (Vec::new(), Vec::new());
     for r in 0..runs {
         let mut rng = run_rng(7, "bench", r);
         let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
         while !solver.is_done(&state) {
-            let xs = solver.ask(&mut state, &mut rng);
-            let evals = problem.evaluate_batch(&xs);
-            solver.tell(&mut state, evals, &mut rng);
+            solver.ask_into(&mut state, &mut rng, &mut xs);
+            problem.evaluate_rows(&xs, &mut evals);
+            solver.tell(&mut state, &evals, &mut rng);
         }
         sum += state.progress.best.map_or(0.0, |b| b.evaluation.value);
     }

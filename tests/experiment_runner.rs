@@ -54,13 +54,13 @@ impl Solver for Dummy {
         };
         state
     }
-    fn ask(&self, _state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+    fn ask_into(&self, _state: &mut SolverState, rng: &mut SearchRng, out: &mut Vec<f64>) -> usize {
         let w = self.half_width;
-        (0..4)
-            .map(|_| (0..2).map(|_| rng.random_range(-w..w)).collect())
-            .collect()
+        out.clear();
+        out.extend((0..8).map(|_| rng.random_range(-w..w)));
+        4
     }
-    fn tell(&self, state: &mut SolverState, evals: Vec<Evaluation>, rng: &mut SearchRng) {
+    fn tell(&self, state: &mut SolverState, evals: &[Evaluation], rng: &mut SearchRng) {
         let p = &mut state.progress;
         p.generation += 1;
         p.evaluations += evals.len();

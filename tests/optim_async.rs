@@ -112,7 +112,7 @@ fn asynchronous_contract() {
             assert_eq!(xs.len(), 1);
             asks += 1;
             let e = problem.evaluate_batch(&xs);
-            solver.tell(&mut state, e, &mut rng);
+            solver.tell(&mut state, &e, &mut rng);
             assert_eq!(state.progress.generation, asks / 6);
         }
         assert_eq!(asks, 24);
@@ -146,7 +146,7 @@ fn asynchronous_state_resumes_mid_sweep() {
             }
             let xs = solver.ask(&mut state, &mut rng);
             let e = problem.evaluate_batch(&xs);
-            solver.tell(&mut state, e, &mut rng);
+            solver.tell(&mut state, &e, &mut rng);
             k += 1;
         }
         state

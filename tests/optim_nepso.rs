@@ -228,7 +228,7 @@ fn checkpoint_round_trip_continues_identically() {
         for _ in 0..5 {
             let xs = solver.ask(&mut s, &mut rng);
             let ev: Vec<Evaluation> = p.evaluate_batch(&xs);
-            solver.tell(&mut s, ev, &mut rng);
+            solver.tell(&mut s, &ev, &mut rng);
         }
         let json = serde_json::to_string(&(&s, &rng)).unwrap();
         let (mut s2, mut rng2): (nepso::optim::SolverState, SearchRng) =
@@ -238,7 +238,7 @@ fn checkpoint_round_trip_continues_identically() {
             while !solver.is_done(s) {
                 let xs = solver.ask(s, rng);
                 let ev = p.evaluate_batch(&xs);
-                solver.tell(s, ev, rng);
+                solver.tell(s, &ev, rng);
             }
         };
         finish(&mut s, &mut rng);

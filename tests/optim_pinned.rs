@@ -220,7 +220,7 @@ fn run(case: &Case, seed: u64) -> (u64, f64) {
             }
         }
         let evals = problem.evaluate_batch(&xs);
-        solver.tell(&mut state, evals, &mut rng);
+        solver.tell(&mut state, &evals, &mut rng);
         let best = state.progress.best.as_ref().expect("something evaluated");
         h.f(best.evaluation.value);
         h.word(state.progress.generation as u64);

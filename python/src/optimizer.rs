@@ -6,8 +6,8 @@ use nepso::optim::config::{TABLE5_GENERATIONS, TABLE5_SWARM};
 use nepso::optim::session::{Session, SessionError};
 use nepso::optim::{Algorithm, Bounds, Direction, InterpretationSpec, MethodConfig, Profile};
 use nepso::seed::SearchRng;
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::ndarray::ArrayView2;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, ToPyArray};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyTuple};
@@ -47,12 +47,12 @@ pub struct Optimizer {
     inner: Session,
 }
 
-fn rows_to_array<'py>(py: Python<'py>, xs: Vec<Vec<f64>>, d: usize) -> Bound<'py, PyArray2<f64>> {
-    let n = xs.len();
-    let flat: Vec<f64> = xs.into_iter().flatten().collect();
-    Array2::from_shape_vec((n, d), flat)
+/// The flat rows of an ask as a new (n, d) array: one copy, straight from
+/// the session's buffer into numpy's.
+fn rows_to_array<'py>(py: Python<'py>, flat: &[f64], d: usize) -> Bound<'py, PyArray2<f64>> {
+    ArrayView2::from_shape((flat.len() / d, d), flat)
         .expect("every position has the box's dimension")
-        .into_pyarray(py)
+        .to_pyarray(py)
 }
 
 #[pymethods]
@@ -128,17 +128,28 @@ impl Optimizer {
     /// (n, d). n is whatever the method asks for (the swarm size for the
     /// synchronous swarm methods).
     fn ask<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let d = self.inner.bounds().dim();
         let inner = &mut self.inner;
-        let xs = py.allow_threads(|| inner.ask()).map_err(session_err)?;
-        Ok(rows_to_array(py, xs, self.inner.bounds().dim()))
+        // The step runs without the GIL; the rows are copied once, into
+        // the new array.
+        let flat = py.allow_threads(move || inner.ask_flat()).map_err(session_err)?;
+        Ok(rows_to_array(py, flat, d))
     }
 
     /// Feed back one value per row of the last `ask`, in order. A value
     /// that is not finite counts as the worst possible.
-    fn tell(&mut self, py: Python<'_>, values: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn tell(&mut self, values: &Bound<'_, PyAny>) -> PyResult<()> {
+        // A contiguous float64 array (what a vectorised function returns) is
+        // read in place. A tell is short (the bests, the repository), so the
+        // GIL is kept: releasing it would cost about as much, and the array
+        // cannot change under us while we hold it.
+        if let Ok(a) = values.extract::<PyReadonlyArray1<f64>>() {
+            if let Ok(v) = a.as_slice() {
+                return self.inner.tell(v).map_err(session_err);
+            }
+        }
         let v = convert::values(values)?;
-        let inner = &mut self.inner;
-        py.allow_threads(|| inner.tell(&v)).map_err(session_err)
+        self.inner.tell(&v).map_err(session_err)
     }
 
     /// Run to the end of the budget with `f`, and return (best_x, best_f).
@@ -161,10 +172,14 @@ impl Optimizer {
         if let Ok(tf) = f.downcast::<crate::functions::PyTestFunction>() {
             let func = crate::functions::build(&tf.get().name, self.inner.bounds().dim())?;
             let inner = &mut self.inner;
+            let d = inner.bounds().dim();
             py.allow_threads(|| {
+                // Reused for every generation: no allocation per step.
+                let mut v = Vec::new();
                 while !inner.is_done() {
-                    let xs = inner.ask()?;
-                    let v: Vec<f64> = xs.iter().map(|x| func.value(x)).collect();
+                    let xs = inner.ask_flat()?;
+                    v.clear();
+                    v.extend(xs.chunks_exact(d).map(|x| func.value(x)));
                     inner.tell(&v)?;
                 }
                 Ok(())
@@ -182,9 +197,7 @@ impl Optimizer {
                 }
                 out
             };
-            let inner = &mut self.inner;
-            py.allow_threads(|| inner.tell(&values))
-                .map_err(session_err)?;
+            self.inner.tell(&values).map_err(session_err)?;
         }
         let best_x = self
             .best_x(py)?

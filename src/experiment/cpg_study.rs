@@ -167,7 +167,7 @@ pub fn study_reading(r: &Reading, o: &StudyOptions) -> Result<ReadingResult> {
         while !solver.is_done(&st) {
             let xs = solver.ask(&mut st, &mut rng);
             let ev = problem.evaluate_batch(&xs);
-            solver.tell(&mut st, ev, &mut rng);
+            solver.tell(&mut st, &ev, &mut rng);
             let p = &st.progress;
             if let Some(bs) = &p.best {
                 if bs.evaluation.tag.as_deref() == Some("eq28") {

@@ -230,6 +230,8 @@ fn run_job(
     };
     let worst = problem.direction().worst();
     let mut last_save = Instant::now();
+    // Reused by every ask and tell of the job.
+    let (mut xs, mut evals) = (Vec::new(), Vec::new());
     while !solver.is_done(&ck.state) {
         if stop() {
             return Ok(());
@@ -240,9 +242,9 @@ fn run_job(
         // One generation: one ask/tell (synchronous), or one per particle
         // (`update = "asynchronous"`, whose asks return one position each).
         while ck.state.progress.generation == generation {
-            let xs = solver.ask(&mut ck.state, &mut ck.rng);
-            let evals = problem.evaluate_batch(&xs);
-            solver.tell(&mut ck.state, evals, &mut ck.rng);
+            solver.ask_into(&mut ck.state, &mut ck.rng, &mut xs);
+            problem.evaluate_rows(&xs, &mut evals);
+            solver.tell(&mut ck.state, &evals, &mut ck.rng);
         }
         ck.elapsed_us += t0.elapsed().as_micros() as u64;
         let p = &ck.state.progress;

@@ -14,7 +14,7 @@
 //! | `ackley` | `-20 exp(-0.2 sqrt(mean x^2)) - exp(mean cos 2 pi x) + 20 + e` | 10 | [-32.768, 32.768] |
 //! | `schwefel` | `418.9829 n - sum x_i sin(sqrt |x_i|)` | 10 | [-500, 500] |
 
-use crate::optim::{Bounds, Direction, Problem};
+use crate::optim::{Bounds, Direction, Evaluation, Problem};
 use std::f64::consts::{E, PI};
 
 /// Why a function could not be built.
@@ -218,6 +218,13 @@ impl Problem for TestFunction {
     }
     fn cost(&self, x: &[f64]) -> f64 {
         self.value(x)
+    }
+    fn evaluate_rows(&self, xs: &[f64], out: &mut Vec<Evaluation>) {
+        out.clear();
+        out.extend(
+            xs.chunks_exact(self.bounds.dim())
+                .map(|x| Evaluation::new(self.value(x))),
+        );
     }
 }
 

@@ -162,7 +162,7 @@ impl Solver for CmaEs {
         }
     }
 
-    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+    fn ask_into(&self, state: &mut SolverState, rng: &mut SearchRng, out: &mut Vec<f64>) -> usize {
         let s = state_mut(state);
         assert!(!s.pending, "ask called twice without tell");
         let n = s.mean.len();
@@ -171,12 +171,11 @@ impl Solver for CmaEs {
         s.basis.clone_from(&b);
         s.scales.clone_from(&d);
         let mut z = vec![0.0; n];
-        let mut out = Vec::with_capacity(self.lambda);
+        out.clear();
         for _ in 0..self.lambda {
             for zi in z.iter_mut() {
                 *zi = rng.sample(StandardNormal);
             }
-            let mut x = Vec::with_capacity(n);
             for i in 0..n {
                 // y = B (D z)
                 let mut y = 0.0;
@@ -185,15 +184,14 @@ impl Solver for CmaEs {
                 }
                 let u = (s.mean[i] + s.sigma * y).clamp(0.0, 1.0);
                 s.candidates.push(u);
-                x.push(s.lower[i] + u * (s.upper[i] - s.lower[i]));
+                out.push(s.lower[i] + u * (s.upper[i] - s.lower[i]));
             }
-            out.push(x);
         }
         s.pending = true;
-        out
+        self.lambda
     }
 
-    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, _rng: &mut SearchRng) {
+    fn tell(&self, state: &mut SolverState, evaluations: &[Evaluation], _rng: &mut SearchRng) {
         let SolverState { progress, inner } = state;
         let InnerState::Cmaes(s) = inner else {
             panic!("CMA-ES given a foreign state");

@@ -174,6 +174,17 @@ pub trait Problem: Sync {
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
         xs.iter().map(|x| self.evaluate(x)).collect()
     }
+    /// Evaluate the rows of `xs` (flat, row after row, `bounds().dim()`
+    /// long each) into `out` (cleared first), in order. The default goes
+    /// through [`Problem::evaluate_batch`] (so a problem that evaluates a
+    /// batch in parallel keeps doing so) and allocates the rows; a cheap
+    /// problem overrides it to evaluate in place, as the test functions do.
+    fn evaluate_rows(&self, xs: &[f64], out: &mut Vec<Evaluation>) {
+        let dim = self.bounds().dim();
+        let rows: Vec<Vec<f64>> = xs.chunks_exact(dim).map(<[f64]>::to_vec).collect();
+        out.clear();
+        out.extend(self.evaluate_batch(&rows));
+    }
 }
 
 #[cfg(test)]

@@ -55,7 +55,7 @@ impl Solver for RandomSearch {
         }
     }
 
-    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+    fn ask_into(&self, state: &mut SolverState, rng: &mut SearchRng, out: &mut Vec<f64>) -> usize {
         let InnerState::Random(s) = &mut state.inner else {
             panic!("random search given a foreign state");
         };
@@ -69,10 +69,12 @@ impl Solver for RandomSearch {
             }
         }
         s.pending = true;
-        s.positions.chunks(dim).map(|c| c.to_vec()).collect()
+        out.clear();
+        out.extend_from_slice(&s.positions);
+        self.n
     }
 
-    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, _rng: &mut SearchRng) {
+    fn tell(&self, state: &mut SolverState, evaluations: &[Evaluation], _rng: &mut SearchRng) {
         let SolverState { progress, inner } = state;
         let InnerState::Random(s) = inner else {
             panic!("random search given a foreign state");

@@ -171,21 +171,32 @@ impl Update {
     }
 
     /// The new velocity of one particle, written into `v` (which holds the
-    /// old one on entry). All slices have the same length.
+    /// old one on entry). All slices have the same length. The draws are
+    /// per component `s1` then `s2` (or one pair for the particle); the
+    /// kind of draw is chosen once, outside the loop over components.
     #[inline]
     pub fn apply<D: Draws>(&self, v: &mut [f64], x: &[f64], a: &[f64], b: &[f64], rng: &mut D) {
-        debug_assert!(v.len() == x.len() && a.len() == x.len() && b.len() == x.len());
+        let n = x.len();
+        assert!(v.len() == n && a.len() == n && b.len() == n);
         let w = self.inertia;
-        match self.draw {
-            RandomDraw::PerDimension => {
-                for d in 0..x.len() {
-                    let (s1, s2) = self.pair(rng);
+        match (self.draw, self.factors) {
+            (RandomDraw::PerDimension, Factors::Uniform { c1, c2 }) => {
+                for d in 0..n {
+                    let s1 = c1 * rng.uniform01();
+                    let s2 = c2 * rng.uniform01();
                     v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
                 }
             }
-            RandomDraw::PerParticle => {
+            (RandomDraw::PerDimension, Factors::AbsNormal) => {
+                for d in 0..n {
+                    let s1 = rng.abs_normal();
+                    let s2 = rng.abs_normal();
+                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+                }
+            }
+            (RandomDraw::PerParticle, _) => {
                 let (s1, s2) = self.pair(rng);
-                for d in 0..x.len() {
+                for d in 0..n {
                     v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
                 }
             }

@@ -112,6 +112,10 @@ pub struct Session {
     state: SolverState,
     rng: SearchRng,
     pending: Option<usize>,
+    /// The rows of the last ask, flat (reused: no allocation per ask).
+    asked: Vec<f64>,
+    /// The evaluations of a tell (reused).
+    told: Vec<Evaluation>,
 }
 
 impl Session {
@@ -187,29 +191,49 @@ impl Session {
             state,
             rng,
             pending: None,
+            asked: Vec::new(),
+            told: Vec::new(),
         })
     }
 
     /// The positions to evaluate next (as many rows as the solver asks for).
     pub fn ask(&mut self) -> Result<Vec<Vec<f64>>, SessionError> {
+        let dim = self.bounds.dim();
+        Ok(self
+            .ask_flat()?
+            .chunks_exact(dim)
+            .map(<[f64]>::to_vec)
+            .collect())
+    }
+
+    /// [`Session::ask`] as one flat slice, row after row (`bounds().dim()`
+    /// values each), in a buffer the session reuses: no allocation per ask.
+    pub fn ask_flat(&mut self) -> Result<&[f64], SessionError> {
         if let Some(pending) = self.pending {
             return Err(SessionError::AskPending { pending });
         }
         if self.is_done() {
             return Err(SessionError::Done);
         }
-        let xs = self.solver.ask(&mut self.state, &mut self.rng);
-        self.pending = Some(xs.len());
-        Ok(xs)
+        let rows = self
+            .solver
+            .ask_into(&mut self.state, &mut self.rng, &mut self.asked);
+        self.pending = Some(rows);
+        Ok(&self.asked)
     }
 
     /// The values of the rows of the last `ask`, in order.
     pub fn tell(&mut self, values: &[f64]) -> Result<(), SessionError> {
-        self.tell_evaluations(values.iter().map(|v| Evaluation::new(*v)).collect())
+        let mut told = std::mem::take(&mut self.told);
+        told.clear();
+        told.extend(values.iter().map(|v| Evaluation::new(*v)));
+        let result = self.tell_evaluations(&told);
+        self.told = told;
+        result
     }
 
     /// [`Session::tell`] with tagged evaluations.
-    pub fn tell_evaluations(&mut self, evaluations: Vec<Evaluation>) -> Result<(), SessionError> {
+    pub fn tell_evaluations(&mut self, evaluations: &[Evaluation]) -> Result<(), SessionError> {
         let expected = self.pending.ok_or(SessionError::TellWithoutAsk)?;
         if evaluations.len() != expected {
             return Err(SessionError::WrongCount {
@@ -337,6 +361,8 @@ impl Session {
             state: saved.state,
             rng: saved.rng,
             pending: saved.pending,
+            asked: Vec::new(),
+            told: Vec::new(),
         })
     }
 }
@@ -516,8 +542,8 @@ mod tests {
             s.tell(&v).unwrap();
             let ys = solver.ask(&mut state, &mut rng);
             assert_eq!(xs, ys);
-            let e = ys.iter().map(|y| Evaluation::new(f.cost(y))).collect();
-            solver.tell(&mut state, e, &mut rng);
+            let e: Vec<Evaluation> = ys.iter().map(|y| Evaluation::new(f.cost(y))).collect();
+            solver.tell(&mut state, &e, &mut rng);
         }
         assert_eq!(s.state(), &state);
     }

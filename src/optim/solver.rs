@@ -35,11 +35,26 @@ pub struct Progress {
 pub trait Solver: Send + Sync {
     /// The initial state for a problem with these bounds and direction.
     fn init(&self, bounds: &Bounds, direction: Direction, rng: &mut SearchRng) -> SolverState;
-    /// The positions to evaluate in the next generation.
-    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>>;
+    /// The positions to evaluate in the next generation, written row after
+    /// row (particle-major) into `out`, which is cleared first; returns the
+    /// number of rows. A caller that keeps `out` allocates nothing per
+    /// generation.
+    fn ask_into(&self, state: &mut SolverState, rng: &mut SearchRng, out: &mut Vec<f64>) -> usize;
+    /// [`Solver::ask_into`] as one vector per row (allocates; for callers
+    /// that want owned rows).
+    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+        let mut flat = Vec::new();
+        let rows = self.ask_into(state, rng, &mut flat);
+        if rows == 0 {
+            return Vec::new();
+        }
+        flat.chunks_exact(flat.len() / rows)
+            .map(<[f64]>::to_vec)
+            .collect()
+    }
     /// Feed back the evaluations of the positions returned by the last `ask`,
     /// in the same order.
-    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, rng: &mut SearchRng);
+    fn tell(&self, state: &mut SolverState, evaluations: &[Evaluation], rng: &mut SearchRng);
     /// Whether the generation budget is used up.
     fn is_done(&self, state: &SolverState) -> bool;
 }
@@ -76,10 +91,12 @@ pub fn run_to_end<P: Problem + ?Sized>(
     mut observe: impl FnMut(&SolverState),
 ) -> SolverState {
     let mut state = solver.init(problem.bounds(), problem.direction(), rng);
+    // Reused across generations: no allocation per generation.
+    let (mut xs, mut evals) = (Vec::new(), Vec::new());
     while !solver.is_done(&state) {
-        let xs = solver.ask(&mut state, rng);
-        let evals = problem.evaluate_batch(&xs);
-        solver.tell(&mut state, evals, rng);
+        solver.ask_into(&mut state, rng, &mut xs);
+        problem.evaluate_rows(&xs, &mut evals);
+        solver.tell(&mut state, &evals, rng);
         observe(&state);
     }
     state

@@ -71,7 +71,8 @@ pub struct Scratch {
     pub(crate) sample: Vec<f64>,
     pub(crate) ebest_norm: Vec<f64>,
     pub(crate) ebest: Vec<f64>,
-    pub(crate) social: Vec<f64>,
+    /// Per-dimension velocity limit `fraction * width` (empty: no clamp).
+    pub(crate) vmax: Vec<f64>,
 }
 
 impl PartialEq for Scratch {
@@ -172,7 +173,7 @@ pub fn clamp_velocity(v: f64, clamp: VelocityClamp, width: f64) -> f64 {
 /// Bring one component back into `[lo, hi]` after `x += v`. A non-finite
 /// velocity (overflow of an unlimited, diverging rule) is set to zero first,
 /// and a non-finite position is clipped, so no NaN ever enters the state.
-#[inline]
+#[inline(always)]
 pub fn handle_bound<D: Draws>(
     mode: BoundHandling,
     x: &mut f64,
@@ -220,6 +221,46 @@ pub fn handle_bound<D: Draws>(
         BoundHandling::Random => {
             if *x < lo || *x > hi {
                 *x = lo + rng.uniform01() * (hi - lo);
+            }
+        }
+    }
+}
+
+/// Clamp, move and bound every component of one particle after its new
+/// velocity: per component [`clamp_velocity`] (with the limits `vmax`
+/// precomputed), `x += v`, then [`handle_bound`], in dimension order (so a
+/// `random` bound draws in the same order as before). Inlined into one copy
+/// per bound mode, so the mode is a constant inside the loop.
+#[inline(always)]
+fn finish<D: Draws>(
+    mode: BoundHandling,
+    vmax: Option<&[f64]>,
+    v: &mut [f64],
+    x: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    rng: &mut D,
+) {
+    let n = x.len();
+    let (v, lower, upper) = (&mut v[..n], &lower[..n], &upper[..n]);
+    match vmax {
+        Some(vmax) => {
+            let vmax = &vmax[..n];
+            for d in 0..n {
+                let mut vd = v[d].clamp(-vmax[d], vmax[d]);
+                let mut xd = x[d] + vd;
+                handle_bound(mode, &mut xd, &mut vd, lower[d], upper[d], rng);
+                x[d] = xd;
+                v[d] = vd;
+            }
+        }
+        None => {
+            for d in 0..n {
+                let mut vd = v[d];
+                let mut xd = x[d] + vd;
+                handle_bound(mode, &mut xd, &mut vd, lower[d], upper[d], rng);
+                x[d] = xd;
+                v[d] = vd;
             }
         }
     }
@@ -387,14 +428,17 @@ impl SwarmSolver {
 
     /// Move particle `i`: its new velocity from its attractors, the clamp,
     /// the move and the bounds. `ebest` is used when `ebest_valid` and
-    /// eq. (18) is in force.
+    /// eq. (18) is in force. `vmax` is the per-dimension velocity limit
+    /// (empty: none). The attractors are read in place (no copy), and the
+    /// rule's and the bound handling's choices are made once per particle,
+    /// outside the loops over dimensions.
     fn move_particle<D: Draws>(
         &self,
         s: &mut SwarmState,
         i: usize,
         eq18_active: bool,
         ebest: Option<&[f64]>,
-        social: &mut Vec<f64>,
+        vmax: &[f64],
         rng: &mut D,
     ) {
         let dim = s.dim;
@@ -418,30 +462,51 @@ impl SwarmSolver {
             // eq. (17) (repository empty, switched, or eq17_plus_ebest).
             Rule::Nepso { .. } => (i, false, g),
         };
-        social.clear();
-        match ebest {
-            Some(e) if b_is_ebest => social.extend_from_slice(e),
-            _ => social.extend_from_slice(s.pbest_of(b_idx)),
-        }
-        let (x, rest) = (i * dim, (i + 1) * dim);
-        let a = &s.pbest[a_idx * dim..(a_idx + 1) * dim];
-        update.apply(
-            &mut s.velocities[x..rest],
-            &s.positions[x..rest],
-            a,
-            social,
-            rng,
-        );
+        let SwarmState {
+            positions,
+            velocities,
+            pbest,
+            lower,
+            upper,
+            ..
+        } = s;
+        let a = &pbest[a_idx * dim..(a_idx + 1) * dim];
+        let b = match ebest {
+            Some(e) if b_is_ebest => e,
+            _ => &pbest[b_idx * dim..(b_idx + 1) * dim],
+        };
+        let v = &mut velocities[i * dim..(i + 1) * dim];
+        let x = &mut positions[i * dim..(i + 1) * dim];
+        update.apply(v, x, a, b, rng);
         if let (true, Some(e)) = (plus_ebest, ebest) {
-            update.add_term(&mut s.velocities[x..rest], &s.positions[x..rest], e, rng);
+            update.add_term(v, x, e, rng);
         }
-        for d in 0..dim {
-            let w = s.upper[d] - s.lower[d];
-            let v = &mut s.velocities[x + d];
-            *v = clamp_velocity(*v, o.velocity_clamp, w);
-            let p = &mut s.positions[x + d];
-            *p += *v;
-            handle_bound(o.bounds, p, v, s.lower[d], s.upper[d], rng);
+        let vmax = (!vmax.is_empty()).then_some(vmax);
+        // One loop per bound mode: the mode is a constant inside each.
+        match o.bounds {
+            BoundHandling::Clip => finish(BoundHandling::Clip, vmax, v, x, lower, upper, rng),
+            BoundHandling::ClipZeroVelocity => finish(
+                BoundHandling::ClipZeroVelocity,
+                vmax,
+                v,
+                x,
+                lower,
+                upper,
+                rng,
+            ),
+            BoundHandling::Reflect => finish(BoundHandling::Reflect, vmax, v, x, lower, upper, rng),
+            BoundHandling::Random => finish(BoundHandling::Random, vmax, v, x, lower, upper, rng),
+        }
+    }
+
+    /// The per-dimension velocity limits of this solver's clamp for the box
+    /// of `s` into `vmax` (left empty without a clamp): the same products
+    /// [`clamp_velocity`] forms, computed once per step instead of once per
+    /// component.
+    fn velocity_limits(&self, s: &SwarmState, vmax: &mut Vec<f64>) {
+        vmax.clear();
+        if let VelocityClamp::Fraction(f) = self.options.velocity_clamp {
+            vmax.extend(s.lower.iter().zip(&s.upper).map(|(lo, hi)| f * (hi - lo)));
         }
     }
 
@@ -450,11 +515,9 @@ impl SwarmSolver {
     /// Pure in `(state, rng)`.
     pub fn step<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
         let mut scratch = std::mem::take(&mut s.scratch);
-        scratch.social.resize(s.dim, 0.0);
-        scratch.sample.resize(s.dim, 0.0);
+        self.velocity_limits(s, &mut scratch.vmax);
         let nepso_k = self.plan(s, &mut scratch);
         let mut ebest_valid = false;
-        let mut social = std::mem::take(&mut scratch.social);
         for i in 0..s.n {
             // e_best: once per swarm (at particle 0) or for every particle.
             if let Some(k) = nepso_k {
@@ -463,9 +526,8 @@ impl SwarmSolver {
                 }
             }
             let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
-            self.move_particle(s, i, nepso_k.is_some(), ebest, &mut social, rng);
+            self.move_particle(s, i, nepso_k.is_some(), ebest, &scratch.vmax, rng);
         }
-        scratch.social = social;
         s.scratch = scratch;
     }
 
@@ -478,8 +540,7 @@ impl SwarmSolver {
     pub fn step_one<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
         let i = s.cursor;
         let mut scratch = std::mem::take(&mut s.scratch);
-        scratch.social.resize(s.dim, 0.0);
-        scratch.sample.resize(s.dim, 0.0);
+        self.velocity_limits(s, &mut scratch.vmax);
         if i == 0 {
             let nepso_k = self.plan(s, &mut scratch);
             let mut sweep = SweepPlan {
@@ -511,12 +572,8 @@ impl SwarmSolver {
             scratch.ebest.extend_from_slice(e);
             has_ebest = true;
         }
-        let ebest_buf = std::mem::take(&mut scratch.ebest);
-        let ebest = has_ebest.then_some(ebest_buf.as_slice());
-        let mut social = std::mem::take(&mut scratch.social);
-        self.move_particle(s, i, eq18_active, ebest, &mut social, rng);
-        scratch.social = social;
-        scratch.ebest = ebest_buf;
+        let ebest = has_ebest.then_some(scratch.ebest.as_slice());
+        self.move_particle(s, i, eq18_active, ebest, &scratch.vmax, rng);
         s.scratch = scratch;
     }
 
@@ -525,6 +582,20 @@ impl SwarmSolver {
         for (i, &raw) in values.iter().enumerate() {
             Self::absorb_particle(s, i, raw);
         }
+        Self::update_gbest(s);
+    }
+
+    /// [`SwarmSolver::absorb`] from the evaluations themselves (no copy of
+    /// their values).
+    fn absorb_evaluations(s: &mut SwarmState, evaluations: &[Evaluation]) {
+        for (i, e) in evaluations.iter().enumerate() {
+            Self::absorb_particle(s, i, e.value);
+        }
+        Self::update_gbest(s);
+    }
+
+    /// The gbest over every pbest, earlier particles first on ties.
+    fn update_gbest(s: &mut SwarmState) {
         for i in 0..s.n {
             if s.direction.better(s.pbest_value[i], s.pbest_value[s.gbest]) {
                 s.gbest = i;
@@ -579,21 +650,36 @@ pub fn update_progress(
     direction: Direction,
     dim: usize,
     positions: &[f64],
-    evaluations: Vec<Evaluation>,
+    evaluations: &[Evaluation],
 ) {
     progress.generation += 1;
     progress.evaluations += evaluations.len();
-    for (i, mut e) in evaluations.into_iter().enumerate() {
-        e.value = sanitize(e.value, direction);
+    for (i, e) in evaluations.iter().enumerate() {
+        let value = sanitize(e.value, direction);
         let better = match &progress.best {
             None => true,
-            Some(b) => direction.better(e.value, b.evaluation.value),
+            Some(b) => direction.better(value, b.evaluation.value),
         };
+        // Only an improvement copies (the position and the tag).
         if better {
-            progress.best = Some(BestSoFar {
-                position: positions[i * dim..(i + 1) * dim].to_vec(),
-                evaluation: e,
-            });
+            let position = &positions[i * dim..(i + 1) * dim];
+            match &mut progress.best {
+                Some(b) => {
+                    b.position.clear();
+                    b.position.extend_from_slice(position);
+                    b.evaluation.value = value;
+                    b.evaluation.tag.clone_from(&e.tag);
+                }
+                None => {
+                    progress.best = Some(BestSoFar {
+                        position: position.to_vec(),
+                        evaluation: Evaluation {
+                            value,
+                            tag: e.tag.clone(),
+                        },
+                    })
+                }
+            }
         }
     }
 }
@@ -604,7 +690,7 @@ pub fn update_progress_partial(
     progress: &mut Progress,
     direction: Direction,
     x: &[f64],
-    evaluations: Vec<Evaluation>,
+    evaluations: &[Evaluation],
     completes_generation: bool,
 ) {
     let before = progress.generation;
@@ -626,7 +712,7 @@ impl Solver for SwarmSolver {
 
     /// Synchronous: every particle's position. Asynchronous: ONE particle's
     /// (the next of the sweep); a generation is then `n` ask/tell pairs.
-    fn ask(&self, state: &mut SolverState, rng: &mut SearchRng) -> Vec<Vec<f64>> {
+    fn ask_into(&self, state: &mut SolverState, rng: &mut SearchRng, out: &mut Vec<f64>) -> usize {
         let s = Self::swarm_mut(state);
         assert!(!s.pending, "ask called twice without tell");
         s.pending = true;
@@ -636,19 +722,23 @@ impl Solver for SwarmSolver {
                     self.step(s, rng);
                 }
                 s.asked += 1;
-                s.positions.chunks(s.dim).map(|c| c.to_vec()).collect()
+                out.clear();
+                out.extend_from_slice(&s.positions);
+                s.n
             }
             UpdateOrder::Asynchronous => {
                 // The first sweep evaluates the initial swarm as it is.
                 if s.asked > 0 {
                     self.step_one(s, rng);
                 }
-                vec![s.position(s.cursor).to_vec()]
+                out.clear();
+                out.extend_from_slice(s.position(s.cursor));
+                1
             }
         }
     }
 
-    fn tell(&self, state: &mut SolverState, evaluations: Vec<Evaluation>, _rng: &mut SearchRng) {
+    fn tell(&self, state: &mut SolverState, evaluations: &[Evaluation], _rng: &mut SearchRng) {
         let SolverState { progress, inner } = state;
         let s = match inner {
             InnerState::Swarm(s) => s,
@@ -663,8 +753,7 @@ impl Solver for SwarmSolver {
                     s.n,
                     "tell needs one evaluation per asked position"
                 );
-                let values: Vec<f64> = evaluations.iter().map(|e| e.value).collect();
-                Self::absorb(s, &values);
+                Self::absorb_evaluations(s, evaluations);
                 update_progress(progress, s.direction, s.dim, &s.positions, evaluations);
             }
             UpdateOrder::Asynchronous => {

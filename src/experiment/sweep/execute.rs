@@ -311,10 +311,11 @@ pub fn run_one(exp: &Experiment, mi: usize, run: usize) -> f64 {
     let problem = exp.problem.as_problem();
     let e = &s.experiment;
     let (mut state, mut rng) = start_job(solver, problem, method, e.seeding, e.seed, run);
+    let (mut xs, mut evals) = (Vec::new(), Vec::new());
     while !solver.is_done(&state) {
-        let xs = solver.ask(&mut state, &mut rng);
-        let evals = problem.evaluate_batch(&xs);
-        solver.tell(&mut state, evals, &mut rng);
+        solver.ask_into(&mut state, &mut rng, &mut xs);
+        problem.evaluate_rows(&xs, &mut evals);
+        solver.tell(&mut state, &evals, &mut rng);
     }
     state
         .progress
