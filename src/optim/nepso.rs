@@ -29,6 +29,25 @@ pub struct Repository {
     coords: Vec<f64>,
     /// Values, `capacity`; only the first `len` slots (in slot order) are used.
     values: Vec<f64>,
+    /// [`Repository::prepare`]'s output for the last `q` it was asked for,
+    /// kept up to date by [`Repository::push`]: a cache, not state.
+    #[serde(skip)]
+    base_cache: BaseCache,
+}
+
+/// The per-slot constants `sum_d q_d (x^t_d)^2` for one `q`, for every slot
+/// of the stride (empty `q`: nothing cached yet). Never serialised, and
+/// equal to every other cache (it is a function of the repository and `q`).
+#[derive(Debug, Clone, Default)]
+struct BaseCache {
+    q: Vec<f64>,
+    base: Vec<f64>,
+}
+
+impl PartialEq for BaseCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Repository {
@@ -46,6 +65,7 @@ impl Repository {
             head: 0,
             coords: vec![0.0; dim * capacity.div_ceil(BLOCK) * BLOCK],
             values: vec![0.0; capacity],
+            base_cache: BaseCache::default(),
         }
     }
 
@@ -91,6 +111,14 @@ impl Repository {
             self.coords[d * self.stride + slot] = c;
         }
         self.values[slot] = value;
+        if !self.base_cache.q.is_empty() {
+            // The same sum, in the same order, as `prepare` forms per slot.
+            let mut b = 0.0;
+            for (&qd, &c) in self.base_cache.q.iter().zip(x_norm) {
+                b += qd * c * c;
+            }
+            self.base_cache.base[slot] = b;
+        }
         self.head = (self.head + 1) % self.capacity;
         if self.len < self.capacity {
             self.len += 1;
@@ -169,6 +197,37 @@ impl Repository {
                 *b += qd * c * c;
             }
         }
+    }
+
+    /// [`Repository::prepare`] from a cache: while `q` stays the same (a
+    /// fixed bandwidth), only the slots written since are recomputed (by
+    /// [`Repository::push`]), so a new generation, or the next particle of
+    /// an asynchronous sweep, does not redo the whole repository. Same bits
+    /// as `prepare`.
+    pub fn prepare_cached(&mut self, q: &[f64], base: &mut Vec<f64>) {
+        let same = self.base_cache.q.len() == q.len()
+            && self
+                .base_cache
+                .q
+                .iter()
+                .zip(q)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same {
+            let cache = &mut self.base_cache;
+            cache.q.clear();
+            cache.q.extend_from_slice(q);
+            cache.base.clear();
+            cache.base.resize(self.stride, 0.0);
+            for (d, &qd) in q.iter().enumerate().take(self.dim) {
+                let col = &self.coords[d * self.stride..(d + 1) * self.stride];
+                for (b, &c) in cache.base.iter_mut().zip(col) {
+                    *b += qd * c * c;
+                }
+            }
+        }
+        let n = self.len.div_ceil(BLOCK) * BLOCK;
+        base.clear();
+        base.extend_from_slice(&self.base_cache.base[..n]);
     }
 
     /// The kernel-smoother estimate of eq. (22) at normalised position `x`,
@@ -293,32 +352,76 @@ impl Repository {
         let n = self.len;
         let padded = n.div_ceil(BLOCK) * BLOCK;
         let dim = self.dim;
-        let stride = self.stride;
         let k = samples.len() / dim;
         debug_assert!(n > 0 && base.len() == padded && out.len() == k);
-        scratch.clear();
-        scratch.resize(padded + dim, 0.0);
-        let (e_all, coef) = scratch.split_at_mut(padded);
-        let values = &self.values[..n];
-        for (s, o) in samples.chunks_exact(dim).zip(out.iter_mut()) {
+        scratch.resize(PAIR * (padded + dim), 0.0);
+        // Two samples at a time: each column block is loaded once for both,
+        // and the two sets of accumulators double the independent FMA
+        // chains. Every (sample, entry) exponent is still its own chain over
+        // d in the same order, so the bits are those of one sample at a time.
+        let pairs = k / PAIR * PAIR;
+        for (s, o) in samples[..pairs * dim]
+            .chunks_exact(PAIR * dim)
+            .zip(out[..pairs].chunks_exact_mut(PAIR))
+        {
+            self.estimate_group::<PAIR>(s, q, base, scratch, o);
+        }
+        for (s, o) in samples[pairs * dim..]
+            .chunks_exact(dim)
+            .zip(out[pairs..].iter_mut())
+        {
+            self.estimate_group::<1>(s, q, base, scratch, std::slice::from_mut(o));
+        }
+    }
+
+    /// Eq. (22) at the `S` samples of `samples` (sample-major) into `out`;
+    /// `scratch` holds at least `S * (padded + dim)` values.
+    #[inline(always)]
+    fn estimate_group<const S: usize>(
+        &self,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let n = self.len;
+        let padded = n.div_ceil(BLOCK) * BLOCK;
+        let dim = self.dim;
+        let stride = self.stride;
+        let (e_all, coef) = scratch.split_at_mut(S * padded);
+        let coef = &mut coef[..S * dim];
+        for (c, s) in coef.chunks_exact_mut(dim).zip(samples.chunks_exact(dim)) {
             for d in 0..dim {
-                coef[d] = 2.0 * q[d] * s[d];
+                c[d] = 2.0 * q[d] * s[d];
             }
-            // e_t = base_t - sum_d coef_d c_td, in blocks of BLOCK entries so
-            // the partial sums stay in registers across the dimensions; the
-            // zero padding means there is no scalar tail.
-            for t0 in (0..padded).step_by(BLOCK) {
-                let mut acc = [0.0; BLOCK];
-                acc.copy_from_slice(&base[t0..t0 + BLOCK]);
-                for (d, &a) in coef.iter().enumerate() {
-                    let col = &self.coords[d * stride + t0..d * stride + t0 + BLOCK];
+        }
+        // e_t = base_t - sum_d coef_d c_td, in blocks of BLOCK entries so
+        // the partial sums stay in registers across the dimensions; the
+        // zero padding means there is no scalar tail.
+        for t0 in (0..padded).step_by(BLOCK) {
+            let mut acc = [[0.0; BLOCK]; S];
+            for a in acc.iter_mut() {
+                a.copy_from_slice(&base[t0..t0 + BLOCK]);
+            }
+            for d in 0..dim {
+                let col: &[f64; BLOCK] = self.coords[d * stride + t0..d * stride + t0 + BLOCK]
+                    .try_into()
+                    .expect("BLOCK long");
+                for (si, a) in acc.iter_mut().enumerate() {
+                    let c = coef[si * dim + d];
                     for j in 0..BLOCK {
-                        acc[j] = (-a).mul_add(col[j], acc[j]);
+                        a[j] = (-c).mul_add(col[j], a[j]);
                     }
                 }
-                e_all[t0..t0 + BLOCK].copy_from_slice(&acc);
             }
-            let e = &mut e_all[..n];
+            for (si, a) in acc.iter().enumerate() {
+                e_all[si * padded + t0..si * padded + t0 + BLOCK].copy_from_slice(a);
+            }
+        }
+        let values = &self.values[..n];
+        for (si, o) in out.iter_mut().enumerate() {
+            let e = &mut e_all[si * padded..si * padded + n];
             let min = min_of(e);
             // Weights w_t = exp(min - e_t) in (0, 1], then the ratio.
             for ei in e.iter_mut() {
@@ -426,12 +529,18 @@ pub struct KernelBuffers {
 /// (eight AVX2) accumulators, enough to hide the subtraction chain over d.
 pub const BLOCK: usize = 32;
 
+/// Samples per pass of the distance loop (see `estimate_many_impl`).
+const PAIR: usize = 2;
+
 /// Lanes of the reductions: 16 independent partial results hide the
 /// latency of the add/min chains (two AVX-512, four AVX2 registers).
 const LANES: usize = 16;
 
-/// Minimum of a non-empty slice without NaN, in [`LANES`] lanes (the
-/// minimum does not depend on the order, so this equals a plain fold).
+/// Minimum of a non-empty slice without NaN, in [`LANES`] lanes: the tail
+/// is folded into the lanes and the lanes are reduced as a tree, so there
+/// is no long scalar chain. The minimum does not depend on the order, so
+/// this equals a plain fold (up to the sign of a zero minimum, which the
+/// caller's `exp(min - e)` does not see: both give weight 1).
 #[inline(always)]
 fn min_of(e: &[f64]) -> f64 {
     let mut m = [f64::INFINITY; LANES];
@@ -442,11 +551,21 @@ fn min_of(e: &[f64]) -> f64 {
             m[j] = if c[j] < m[j] { c[j] } else { m[j] };
         }
     }
-    let mut r = f64::INFINITY;
-    for &x in m.iter().chain(&e[full..]) {
-        r = r.min(x);
+    for (j, &x) in e[full..].iter().enumerate() {
+        m[j] = if x < m[j] { x } else { m[j] };
     }
-    r
+    let mut width = LANES;
+    while width > 1 {
+        width /= 2;
+        for j in 0..width {
+            m[j] = if m[j + width] < m[j] {
+                m[j + width]
+            } else {
+                m[j]
+            };
+        }
+    }
+    m[0]
 }
 
 /// `(sum w_t r_t, sum w_t)` with [`LANES`] partial sums combined in a fixed

@@ -70,6 +70,9 @@ impl Draws for FixedDraws {
     }
 }
 
+/// Components per chunk of [`Update::apply`]'s buffered draws.
+const CHUNK: usize = 16;
+
 /// How the two random factors of a rule are drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Factors {
@@ -180,18 +183,48 @@ impl Update {
         assert!(v.len() == n && a.len() == n && b.len() == n);
         let w = self.inertia;
         match (self.draw, self.factors) {
+            // The draws of a chunk of components first (in the same order,
+            // s1 then s2 per component), then the arithmetic over the chunk
+            // as a loop without calls, which the compiler vectorises.
             (RandomDraw::PerDimension, Factors::Uniform { c1, c2 }) => {
-                for d in 0..n {
-                    let s1 = c1 * rng.uniform01();
-                    let s2 = c2 * rng.uniform01();
-                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+                for d0 in (0..n).step_by(CHUNK) {
+                    let m = (n - d0).min(CHUNK);
+                    let mut u = [[0.0; CHUNK]; 2];
+                    for j in 0..m {
+                        u[0][j] = rng.uniform01();
+                        u[1][j] = rng.uniform01();
+                    }
+                    let (v, x, a, b) = (
+                        &mut v[d0..d0 + m],
+                        &x[d0..d0 + m],
+                        &a[d0..d0 + m],
+                        &b[d0..d0 + m],
+                    );
+                    for j in 0..m {
+                        let s1 = c1 * u[0][j];
+                        let s2 = c2 * u[1][j];
+                        v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+                    }
                 }
             }
             (RandomDraw::PerDimension, Factors::AbsNormal) => {
-                for d in 0..n {
-                    let s1 = rng.abs_normal();
-                    let s2 = rng.abs_normal();
-                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+                for d0 in (0..n).step_by(CHUNK) {
+                    let m = (n - d0).min(CHUNK);
+                    let mut z = [[0.0; CHUNK]; 2];
+                    for j in 0..m {
+                        z[0][j] = rng.abs_normal();
+                        z[1][j] = rng.abs_normal();
+                    }
+                    let (v, x, a, b) = (
+                        &mut v[d0..d0 + m],
+                        &x[d0..d0 + m],
+                        &a[d0..d0 + m],
+                        &b[d0..d0 + m],
+                    );
+                    for j in 0..m {
+                        let (s1, s2) = (z[0][j], z[1][j]);
+                        v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+                    }
                 }
             }
             (RandomDraw::PerParticle, _) => {

@@ -243,6 +243,26 @@ fn finish<D: Draws>(
 ) {
     let n = x.len();
     let (v, lower, upper) = (&mut v[..n], &lower[..n], &upper[..n]);
+    if mode == BoundHandling::Clip {
+        // The common case without draws, as selects (no branch, no early
+        // return), so the loop vectorises: the same values as
+        // `clamp_velocity` and `handle_bound` give.
+        match vmax {
+            Some(vmax) => {
+                let vmax = &vmax[..n];
+                for d in 0..n {
+                    let vd = clamp_select(v[d], -vmax[d], vmax[d]);
+                    clip_one(vd, &mut x[d], &mut v[d], lower[d], upper[d]);
+                }
+            }
+            None => {
+                for d in 0..n {
+                    clip_one(v[d], &mut x[d], &mut v[d], lower[d], upper[d]);
+                }
+            }
+        }
+        return;
+    }
     match vmax {
         Some(vmax) => {
             let vmax = &vmax[..n];
@@ -263,6 +283,33 @@ fn finish<D: Draws>(
                 v[d] = vd;
             }
         }
+    }
+}
+
+/// One component under `bounds = "clip"`: `x += v`, then [`handle_bound`]'s
+/// clip, written as selects.
+#[inline(always)]
+fn clip_one(vd: f64, x: &mut f64, v: &mut f64, lo: f64, hi: f64) {
+    let xd = *x + vd;
+    let vd = if vd.is_finite() { vd } else { 0.0 };
+    let nan = xd.is_nan();
+    *x = if nan {
+        lo + 0.5 * (hi - lo)
+    } else {
+        clamp_select(xd, lo, hi)
+    };
+    *v = if nan { 0.0 } else { vd };
+}
+
+/// `x.clamp(lo, hi)` for `lo <= hi` without the check (the callers'
+/// bounds are ordered): the same value, NaN included.
+#[inline(always)]
+fn clamp_select(x: f64, lo: f64, hi: f64) -> f64 {
+    let y = if x < lo { lo } else { x };
+    if y > hi {
+        hi
+    } else {
+        y
     }
 }
 
@@ -369,13 +416,13 @@ impl SwarmSolver {
     fn plan(&self, s: &mut SwarmState, scratch: &mut Scratch) -> Option<usize> {
         let o = &self.options;
         let mut nepso_k = None;
-        if let (Rule::Nepso { k, .. }, Some(repo)) = (self.rule, &s.repository) {
+        if let (Rule::Nepso { k, .. }, Some(repo)) = (self.rule, s.repository.as_mut()) {
             if repo.is_full() && o.when_full == WhenFull::SwitchEq17 {
                 s.switched = true;
             }
             if !s.switched && !repo.is_empty() {
                 repo.kernel_coefficients(o.bandwidth, o.bandwidth_h, &mut scratch.q);
-                repo.prepare(&scratch.q, &mut scratch.base);
+                repo.prepare_cached(&scratch.q, &mut scratch.base);
                 nepso_k = Some(k);
             }
         }
@@ -563,9 +610,9 @@ impl SwarmSolver {
         {
             // A fresh e_best from the repository as it is now.
             let o = &self.options;
-            let repo = s.repository.as_ref().expect("nepso has a repository");
+            let repo = s.repository.as_mut().expect("nepso has a repository");
             repo.kernel_coefficients(o.bandwidth, o.bandwidth_h, &mut scratch.q);
-            repo.prepare(&scratch.q, &mut scratch.base);
+            repo.prepare_cached(&scratch.q, &mut scratch.base);
             has_ebest = self.draw_ebest(s, k, &mut scratch, rng);
         } else if let Some(e) = s.sweep.as_ref().and_then(|p| p.ebest.as_ref()) {
             scratch.ebest.clear();
