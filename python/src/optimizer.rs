@@ -7,7 +7,7 @@ use nepso::optim::session::{Session, SessionError};
 use nepso::optim::{Algorithm, Bounds, Direction, InterpretationSpec, MethodConfig, Profile};
 use nepso::seed::SearchRng;
 use numpy::ndarray::ArrayView2;
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, ToPyArray};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, ToPyArray};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyTuple};
@@ -132,7 +132,9 @@ impl Optimizer {
         let inner = &mut self.inner;
         // The step runs without the GIL; the rows are copied once, into
         // the new array.
-        let flat = py.allow_threads(move || inner.ask_flat()).map_err(session_err)?;
+        let flat = py
+            .allow_threads(move || inner.ask_flat())
+            .map_err(session_err)?;
         Ok(rows_to_array(py, flat, d))
     }
 

@@ -352,76 +352,32 @@ impl Repository {
         let n = self.len;
         let padded = n.div_ceil(BLOCK) * BLOCK;
         let dim = self.dim;
+        let stride = self.stride;
         let k = samples.len() / dim;
         debug_assert!(n > 0 && base.len() == padded && out.len() == k);
-        scratch.resize(PAIR * (padded + dim), 0.0);
-        // Two samples at a time: each column block is loaded once for both,
-        // and the two sets of accumulators double the independent FMA
-        // chains. Every (sample, entry) exponent is still its own chain over
-        // d in the same order, so the bits are those of one sample at a time.
-        let pairs = k / PAIR * PAIR;
-        for (s, o) in samples[..pairs * dim]
-            .chunks_exact(PAIR * dim)
-            .zip(out[..pairs].chunks_exact_mut(PAIR))
-        {
-            self.estimate_group::<PAIR>(s, q, base, scratch, o);
-        }
-        for (s, o) in samples[pairs * dim..]
-            .chunks_exact(dim)
-            .zip(out[pairs..].iter_mut())
-        {
-            self.estimate_group::<1>(s, q, base, scratch, std::slice::from_mut(o));
-        }
-    }
-
-    /// Eq. (22) at the `S` samples of `samples` (sample-major) into `out`;
-    /// `scratch` holds at least `S * (padded + dim)` values.
-    #[inline(always)]
-    fn estimate_group<const S: usize>(
-        &self,
-        samples: &[f64],
-        q: &[f64],
-        base: &[f64],
-        scratch: &mut [f64],
-        out: &mut [f64],
-    ) {
-        let n = self.len;
-        let padded = n.div_ceil(BLOCK) * BLOCK;
-        let dim = self.dim;
-        let stride = self.stride;
-        let (e_all, coef) = scratch.split_at_mut(S * padded);
-        let coef = &mut coef[..S * dim];
-        for (c, s) in coef.chunks_exact_mut(dim).zip(samples.chunks_exact(dim)) {
+        // Every entry used below is written first: no need to zero it.
+        scratch.resize(padded + dim, 0.0);
+        let (e_all, coef) = scratch.split_at_mut(padded);
+        let values = &self.values[..n];
+        for (s, o) in samples.chunks_exact(dim).zip(out.iter_mut()) {
             for d in 0..dim {
-                c[d] = 2.0 * q[d] * s[d];
+                coef[d] = 2.0 * q[d] * s[d];
             }
-        }
-        // e_t = base_t - sum_d coef_d c_td, in blocks of BLOCK entries so
-        // the partial sums stay in registers across the dimensions; the
-        // zero padding means there is no scalar tail.
-        for t0 in (0..padded).step_by(BLOCK) {
-            let mut acc = [[0.0; BLOCK]; S];
-            for a in acc.iter_mut() {
-                a.copy_from_slice(&base[t0..t0 + BLOCK]);
-            }
-            for d in 0..dim {
-                let col: &[f64; BLOCK] = self.coords[d * stride + t0..d * stride + t0 + BLOCK]
-                    .try_into()
-                    .expect("BLOCK long");
-                for (si, a) in acc.iter_mut().enumerate() {
-                    let c = coef[si * dim + d];
+            // e_t = base_t - sum_d coef_d c_td, in blocks of BLOCK entries so
+            // the partial sums stay in registers across the dimensions; the
+            // zero padding means there is no scalar tail.
+            for t0 in (0..padded).step_by(BLOCK) {
+                let mut acc = [0.0; BLOCK];
+                acc.copy_from_slice(&base[t0..t0 + BLOCK]);
+                for (d, &a) in coef.iter().enumerate() {
+                    let col = &self.coords[d * stride + t0..d * stride + t0 + BLOCK];
                     for j in 0..BLOCK {
-                        a[j] = (-c).mul_add(col[j], a[j]);
+                        acc[j] = (-a).mul_add(col[j], acc[j]);
                     }
                 }
+                e_all[t0..t0 + BLOCK].copy_from_slice(&acc);
             }
-            for (si, a) in acc.iter().enumerate() {
-                e_all[si * padded + t0..si * padded + t0 + BLOCK].copy_from_slice(a);
-            }
-        }
-        let values = &self.values[..n];
-        for (si, o) in out.iter_mut().enumerate() {
-            let e = &mut e_all[si * padded..si * padded + n];
+            let e = &mut e_all[..n];
             let min = min_of(e);
             // Weights w_t = exp(min - e_t) in (0, 1], then the ratio.
             for ei in e.iter_mut() {
@@ -528,9 +484,6 @@ pub struct KernelBuffers {
 /// Entries per block of the distance loop: 32 = four independent AVX-512
 /// (eight AVX2) accumulators, enough to hide the subtraction chain over d.
 pub const BLOCK: usize = 32;
-
-/// Samples per pass of the distance loop (see `estimate_many_impl`).
-const PAIR: usize = 2;
 
 /// Lanes of the reductions: 16 independent partial results hide the
 /// latency of the add/min chains (two AVX-512, four AVX2 registers).

@@ -145,7 +145,10 @@ impl SwarmState {
         let n = self.n;
         let mut best = i;
         for r in 1..=radius.min(n / 2) {
-            for j in [(i + n - r) % n, (i + r) % n] {
+            // (i - r) mod n and (i + r) mod n without a division (r <= n / 2).
+            let left = if i >= r { i - r } else { i + n - r };
+            let right = if i + r < n { i + r } else { i + r - n };
+            for j in [left, right] {
                 if self
                     .direction
                     .better(self.pbest_value[j], self.pbest_value[best])
