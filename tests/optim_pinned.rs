@@ -74,6 +74,9 @@ struct Case {
     direction: Direction,
 }
 
+/// A named change of the options.
+type Variant = (&'static str, fn(&mut SwarmOptions));
+
 fn small(alg: Algorithm, profile: Profile) -> MethodConfig {
     let mut m = MethodConfig::paper(alg, profile);
     m.swarm = 12;
@@ -110,7 +113,7 @@ fn cases() -> Vec<Case> {
         }
     }
     // NEPSO's options, one at a time, on both profiles.
-    let nepso_variants: Vec<(&str, fn(&mut SwarmOptions))> = vec![
+    let nepso_variants: Vec<Variant> = vec![
         ("e_best per particle", |o| o.e_best = EBest::PerParticle),
         ("sampling around_entries", |o| {
             o.sampling = Sampling::AroundEntries
@@ -146,7 +149,7 @@ fn cases() -> Vec<Case> {
         }),
     ];
     // The core's options on every swarm rule.
-    let core_variants: Vec<(&str, fn(&mut SwarmOptions))> = vec![
+    let core_variants: Vec<Variant> = vec![
         ("bounds clip", |o| o.bounds = BoundHandling::Clip),
         ("bounds clip_zero_velocity", |o| {
             o.bounds = BoundHandling::ClipZeroVelocity

@@ -104,12 +104,16 @@ pub fn memory_over(m: &MethodConfig, dim: usize, asks: usize) -> Option<(&'stati
 }
 
 /// The machine's physical memory in bytes (`MemTotal` of /proc/meminfo),
-/// if it can be read.
+/// if it can be read. Read once per process: every `Session` checks it,
+/// and reading the file cost tens of µs per Python `Optimizer`.
 pub fn machine_memory() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024.0)
+    static MEMORY: std::sync::OnceLock<Option<f64>> = std::sync::OnceLock::new();
+    *MEMORY.get_or_init(|| {
+        let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+        let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+        let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kib * 1024.0)
+    })
 }
 
 /// Bytes as GiB with one decimal.

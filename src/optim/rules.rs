@@ -189,10 +189,10 @@ impl Update {
             (RandomDraw::PerDimension, Factors::Uniform { c1, c2 }) => {
                 for d0 in (0..n).step_by(CHUNK) {
                     let m = (n - d0).min(CHUNK);
-                    let mut u = [[0.0; CHUNK]; 2];
-                    for j in 0..m {
-                        u[0][j] = rng.uniform01();
-                        u[1][j] = rng.uniform01();
+                    let (mut u1, mut u2) = ([0.0; CHUNK], [0.0; CHUNK]);
+                    for (p, q) in u1.iter_mut().zip(u2.iter_mut()).take(m) {
+                        *p = rng.uniform01();
+                        *q = rng.uniform01();
                     }
                     let (v, x, a, b) = (
                         &mut v[d0..d0 + m],
@@ -201,8 +201,8 @@ impl Update {
                         &b[d0..d0 + m],
                     );
                     for j in 0..m {
-                        let s1 = c1 * u[0][j];
-                        let s2 = c2 * u[1][j];
+                        let s1 = c1 * u1[j];
+                        let s2 = c2 * u2[j];
                         v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
                     }
                 }
@@ -210,10 +210,10 @@ impl Update {
             (RandomDraw::PerDimension, Factors::AbsNormal) => {
                 for d0 in (0..n).step_by(CHUNK) {
                     let m = (n - d0).min(CHUNK);
-                    let mut z = [[0.0; CHUNK]; 2];
-                    for j in 0..m {
-                        z[0][j] = rng.abs_normal();
-                        z[1][j] = rng.abs_normal();
+                    let (mut z1, mut z2) = ([0.0; CHUNK], [0.0; CHUNK]);
+                    for (p, q) in z1.iter_mut().zip(z2.iter_mut()).take(m) {
+                        *p = rng.abs_normal();
+                        *q = rng.abs_normal();
                     }
                     let (v, x, a, b) = (
                         &mut v[d0..d0 + m],
@@ -222,7 +222,7 @@ impl Update {
                         &b[d0..d0 + m],
                     );
                     for j in 0..m {
-                        let (s1, s2) = (z[0][j], z[1][j]);
+                        let (s1, s2) = (z1[j], z2[j]);
                         v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
                     }
                 }
