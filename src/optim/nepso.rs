@@ -29,6 +29,25 @@ pub struct Repository {
     coords: Vec<f64>,
     /// Values, `capacity`; only the first `len` slots (in slot order) are used.
     values: Vec<f64>,
+    /// [`Repository::prepare`]'s output for the last `q` it was asked for,
+    /// kept up to date by [`Repository::push`]: a cache, not state.
+    #[serde(skip)]
+    base_cache: BaseCache,
+}
+
+/// The per-slot constants `sum_d q_d (x^t_d)^2` for one `q`, for every slot
+/// of the stride (empty `q`: nothing cached yet). Never serialised, and
+/// equal to every other cache (it is a function of the repository and `q`).
+#[derive(Debug, Clone, Default)]
+struct BaseCache {
+    q: Vec<f64>,
+    base: Vec<f64>,
+}
+
+impl PartialEq for BaseCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Repository {
@@ -46,6 +65,7 @@ impl Repository {
             head: 0,
             coords: vec![0.0; dim * capacity.div_ceil(BLOCK) * BLOCK],
             values: vec![0.0; capacity],
+            base_cache: BaseCache::default(),
         }
     }
 
@@ -91,6 +111,14 @@ impl Repository {
             self.coords[d * self.stride + slot] = c;
         }
         self.values[slot] = value;
+        if !self.base_cache.q.is_empty() {
+            // The same sum, in the same order, as `prepare` forms per slot.
+            let mut b = 0.0;
+            for (&qd, &c) in self.base_cache.q.iter().zip(x_norm) {
+                b += qd * c * c;
+            }
+            self.base_cache.base[slot] = b;
+        }
         self.head = (self.head + 1) % self.capacity;
         if self.len < self.capacity {
             self.len += 1;
@@ -169,6 +197,37 @@ impl Repository {
                 *b += qd * c * c;
             }
         }
+    }
+
+    /// [`Repository::prepare`] from a cache: while `q` stays the same (a
+    /// fixed bandwidth), only the slots written since are recomputed (by
+    /// [`Repository::push`]), so a new generation, or the next particle of
+    /// an asynchronous sweep, does not redo the whole repository. Same bits
+    /// as `prepare`.
+    pub fn prepare_cached(&mut self, q: &[f64], base: &mut Vec<f64>) {
+        let same = self.base_cache.q.len() == q.len()
+            && self
+                .base_cache
+                .q
+                .iter()
+                .zip(q)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same {
+            let cache = &mut self.base_cache;
+            cache.q.clear();
+            cache.q.extend_from_slice(q);
+            cache.base.clear();
+            cache.base.resize(self.stride, 0.0);
+            for (d, &qd) in q.iter().enumerate().take(self.dim) {
+                let col = &self.coords[d * self.stride..(d + 1) * self.stride];
+                for (b, &c) in cache.base.iter_mut().zip(col) {
+                    *b += qd * c * c;
+                }
+            }
+        }
+        let n = self.len.div_ceil(BLOCK) * BLOCK;
+        base.clear();
+        base.extend_from_slice(&self.base_cache.base[..n]);
     }
 
     /// The kernel-smoother estimate of eq. (22) at normalised position `x`,
@@ -296,7 +355,7 @@ impl Repository {
         let stride = self.stride;
         let k = samples.len() / dim;
         debug_assert!(n > 0 && base.len() == padded && out.len() == k);
-        scratch.clear();
+        // Every entry used below is written first: no need to zero it.
         scratch.resize(padded + dim, 0.0);
         let (e_all, coef) = scratch.split_at_mut(padded);
         let values = &self.values[..n];
@@ -430,8 +489,11 @@ pub const BLOCK: usize = 32;
 /// latency of the add/min chains (two AVX-512, four AVX2 registers).
 const LANES: usize = 16;
 
-/// Minimum of a non-empty slice without NaN, in [`LANES`] lanes (the
-/// minimum does not depend on the order, so this equals a plain fold).
+/// Minimum of a non-empty slice without NaN, in [`LANES`] lanes: the tail
+/// is folded into the lanes and the lanes are reduced as a tree, so there
+/// is no long scalar chain. The minimum does not depend on the order, so
+/// this equals a plain fold (up to the sign of a zero minimum, which the
+/// caller's `exp(min - e)` does not see: both give weight 1).
 #[inline(always)]
 fn min_of(e: &[f64]) -> f64 {
     let mut m = [f64::INFINITY; LANES];
@@ -442,11 +504,21 @@ fn min_of(e: &[f64]) -> f64 {
             m[j] = if c[j] < m[j] { c[j] } else { m[j] };
         }
     }
-    let mut r = f64::INFINITY;
-    for &x in m.iter().chain(&e[full..]) {
-        r = r.min(x);
+    for (j, &x) in e[full..].iter().enumerate() {
+        m[j] = if x < m[j] { x } else { m[j] };
     }
-    r
+    let mut width = LANES;
+    while width > 1 {
+        width /= 2;
+        for j in 0..width {
+            m[j] = if m[j + width] < m[j] {
+                m[j + width]
+            } else {
+                m[j]
+            };
+        }
+    }
+    m[0]
 }
 
 /// `(sum w_t r_t, sum w_t)` with [`LANES`] partial sums combined in a fixed

@@ -70,6 +70,9 @@ impl Draws for FixedDraws {
     }
 }
 
+/// Components per chunk of [`Update::apply`]'s buffered draws.
+const CHUNK: usize = 16;
+
 /// How the two random factors of a rule are drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Factors {
@@ -171,21 +174,62 @@ impl Update {
     }
 
     /// The new velocity of one particle, written into `v` (which holds the
-    /// old one on entry). All slices have the same length.
+    /// old one on entry). All slices have the same length. The draws are
+    /// per component `s1` then `s2` (or one pair for the particle); the
+    /// kind of draw is chosen once, outside the loop over components.
     #[inline]
     pub fn apply<D: Draws>(&self, v: &mut [f64], x: &[f64], a: &[f64], b: &[f64], rng: &mut D) {
-        debug_assert!(v.len() == x.len() && a.len() == x.len() && b.len() == x.len());
+        let n = x.len();
+        assert!(v.len() == n && a.len() == n && b.len() == n);
         let w = self.inertia;
-        match self.draw {
-            RandomDraw::PerDimension => {
-                for d in 0..x.len() {
-                    let (s1, s2) = self.pair(rng);
-                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+        match (self.draw, self.factors) {
+            // The draws of a chunk of components first (in the same order,
+            // s1 then s2 per component), then the arithmetic over the chunk
+            // as a loop without calls, which the compiler vectorises.
+            (RandomDraw::PerDimension, Factors::Uniform { c1, c2 }) => {
+                for d0 in (0..n).step_by(CHUNK) {
+                    let m = (n - d0).min(CHUNK);
+                    let (mut u1, mut u2) = ([0.0; CHUNK], [0.0; CHUNK]);
+                    for (p, q) in u1.iter_mut().zip(u2.iter_mut()).take(m) {
+                        *p = rng.uniform01();
+                        *q = rng.uniform01();
+                    }
+                    let (v, x, a, b) = (
+                        &mut v[d0..d0 + m],
+                        &x[d0..d0 + m],
+                        &a[d0..d0 + m],
+                        &b[d0..d0 + m],
+                    );
+                    for j in 0..m {
+                        let s1 = c1 * u1[j];
+                        let s2 = c2 * u2[j];
+                        v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+                    }
                 }
             }
-            RandomDraw::PerParticle => {
+            (RandomDraw::PerDimension, Factors::AbsNormal) => {
+                for d0 in (0..n).step_by(CHUNK) {
+                    let m = (n - d0).min(CHUNK);
+                    let (mut z1, mut z2) = ([0.0; CHUNK], [0.0; CHUNK]);
+                    for (p, q) in z1.iter_mut().zip(z2.iter_mut()).take(m) {
+                        *p = rng.abs_normal();
+                        *q = rng.abs_normal();
+                    }
+                    let (v, x, a, b) = (
+                        &mut v[d0..d0 + m],
+                        &x[d0..d0 + m],
+                        &a[d0..d0 + m],
+                        &b[d0..d0 + m],
+                    );
+                    for j in 0..m {
+                        let (s1, s2) = (z1[j], z2[j]);
+                        v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+                    }
+                }
+            }
+            (RandomDraw::PerParticle, _) => {
                 let (s1, s2) = self.pair(rng);
-                for d in 0..x.len() {
+                for d in 0..n {
                     v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
                 }
             }
