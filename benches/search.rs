@@ -2,14 +2,26 @@
 //! through the experiment runner (checkpoints and all), with 1 and with 2
 //! worker threads, and the speed-up of 2 over 1 (target >= 1.8).
 //!
+//! Then the share of the crash sandbox in a search: the same search with
+//! `[biped] isolate = true` and `false`, interleaved on one thread, under
+//! the reading where the robot falls early (`[biped.control] kv = 1.0`,
+//! most episodes 0.1-0.5 s; target: sandbox overhead / search time <= 0.05)
+//! and under the default reading.
+//!
 //! `cargo bench --bench search` (add `-- --quick` for a shorter search).
-//! The machine must be otherwise idle for the ratio to mean anything.
+//! The machine must be otherwise idle for the speed-up to mean anything;
+//! the sandbox share is a ratio of interleaved runs.
 
 use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, Selection};
 use std::path::Path;
 use std::time::Instant;
 
 fn scenario(generations: usize, t_pre: f64) -> String {
+    scenario_with(generations, t_pre, "")
+}
+
+/// The bench's search with extra `[biped]` lines (`isolate`, the reading).
+fn scenario_with(generations: usize, t_pre: f64, biped: &str) -> String {
     format!(
         r#"
 [experiment]
@@ -22,6 +34,7 @@ timing = false
 kind = "biped"
 
 [biped]
+{biped}
 
 [biped.sim]
 t_pre = {t_pre}
@@ -83,6 +96,72 @@ fn measure(text: &str, threads: usize) -> (f64, usize, String) {
     (secs, evals, curves)
 }
 
+/// CPU time (s) of this process and of its waited-for children (the
+/// sandbox's evaluation processes) so far.
+fn cpu_with_children() -> f64 {
+    let secs = |who| {
+        // SAFETY: an all-zero rusage is a valid value for getrusage to fill.
+        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+        // SAFETY: `ru` is a valid rusage to write.
+        unsafe { libc::getrusage(who, &mut ru) };
+        let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+        t(ru.ru_utime) + t(ru.ru_stime)
+    };
+    secs(libc::RUSAGE_SELF) + secs(libc::RUSAGE_CHILDREN)
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// The sandbox's share of a search under one reading: the search with and
+/// without isolation on one thread, `reps` times each in alternating order;
+/// prints the medians and returns (wall share, CPU share).
+fn sandbox_share(label: &str, reading: &str, gens: usize, t_pre: f64, reps: usize) -> (f64, f64) {
+    let iso = scenario_with(gens, t_pre, &format!("isolate = true\n{reading}"));
+    let here = scenario_with(gens, t_pre, &format!("isolate = false\n{reading}"));
+    let (mut w_iso, mut w_here, mut c_iso, mut c_here) = (vec![], vec![], vec![], vec![]);
+    let mut evals = 0;
+    let mut reference: Option<String> = None;
+    for rep in 0..reps {
+        for &isolated in if rep % 2 == 0 {
+            &[true, false]
+        } else {
+            &[false, true]
+        } {
+            let c0 = cpu_with_children();
+            let (t, e, curves) = measure(if isolated { &iso } else { &here }, 1);
+            let c = cpu_with_children() - c0;
+            evals = e;
+            if isolated {
+                w_iso.push(t);
+                c_iso.push(c);
+            } else {
+                w_here.push(t);
+                c_here.push(c);
+            }
+            match &reference {
+                None => reference = Some(curves),
+                Some(r) => assert_eq!(*r, curves, "isolation must not change curves.csv"),
+            }
+        }
+    }
+    let (wi, wh, ci, ch) = (
+        median(&mut w_iso),
+        median(&mut w_here),
+        median(&mut c_iso),
+        median(&mut c_here),
+    );
+    println!(
+        "  {label}: {evals} evaluations; wall {wi:.3} s isolated, {wh:.3} s in-process; \
+         CPU (with children) {ci:.3} s, {ch:.3} s; per evaluation {:.1} us wall, {:.1} us CPU",
+        (wi - wh) / evals as f64 * 1e6,
+        (ci - ch) / evals as f64 * 1e6
+    );
+    ((wi - wh) / wi, (ci - ch) / ci)
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let (gens, t_pre) = if quick { (4, 3.0) } else { (8, 10.0) };
@@ -107,4 +186,16 @@ fn main() {
         t1 / t2
     );
     println!("  curves.csv identical for 1 and 2 threads: yes");
+
+    let reps = if quick { 3 } else { 5 };
+    println!(
+        "sandbox share: the same search (1 thread) with isolate = true / false, \
+         {reps} interleaved repetitions, medians"
+    );
+    let (w_kv, c_kv) = sandbox_share("kv = 1.0", "[biped.control]\nkv = 1.0", gens, t_pre, reps);
+    let (w_def, c_def) = sandbox_share("default ", "", gens, t_pre, reps);
+    println!(
+        "  sandbox overhead / search time, kv = 1.0: {w_kv:.4} wall, {c_kv:.4} CPU (target <= 0.05)"
+    );
+    println!("  sandbox overhead / search time, default : {w_def:.4} wall, {c_def:.4} CPU");
 }
