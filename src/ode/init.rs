@@ -139,6 +139,45 @@ pub(crate) fn after_fork_in_child() {
     RNG_LOCK.reset_after_fork();
 }
 
+/// The process-wide state that one evaluation can change and a later one in
+/// the same process could observe: ODE's random seed (drawn by QuickStep with
+/// more than 8 iterations), this thread's kept ODE messages, and the next
+/// world id. A sandbox child that evaluates several candidates saves it at
+/// the fork and restores it before each candidate after the first, so each
+/// starts as a child forked for it alone would.
+///
+/// Everything else ODE keeps process-wide is set once at initialisation or
+/// not touched by the wrapper (the list, from the symbol table of
+/// `libode.a`, is in `docs/interpretations/ode.md`).
+pub(crate) struct EvaluationState {
+    seed: std::os::raw::c_ulong,
+    messages: VecDeque<OdeMessage>,
+    next_world_id: u32,
+}
+
+impl EvaluationState {
+    /// Read the state (in a freshly forked, single-threaded child).
+    pub(crate) fn save() -> Self {
+        init();
+        let _g = RNG_LOCK.lock();
+        EvaluationState {
+            // SAFETY: reads a plain global; serialised by RNG_LOCK.
+            seed: unsafe { ode_sys::dRandGetSeed() },
+            messages: MESSAGES.with(|m| m.borrow().clone()),
+            next_world_id: super::world::next_world_id(),
+        }
+    }
+
+    /// Put the saved state back.
+    pub(crate) fn restore(&self) {
+        let _g = RNG_LOCK.lock();
+        // SAFETY: writes a plain global; serialised by RNG_LOCK.
+        unsafe { ode_sys::dRandSetSeed(self.seed) };
+        MESSAGES.with(|m| m.borrow_mut().clone_from(&self.messages));
+        super::world::set_next_world_id(self.next_world_id);
+    }
+}
+
 /// Called by the C shim with ODE's formatted text.
 extern "C" fn sink(kind: c_int, errnum: c_int, text: *const c_char) {
     // Never unwind into C: whatever happens here stays here.

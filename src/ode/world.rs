@@ -53,6 +53,18 @@ impl Default for DivergenceLimits {
 
 static NEXT_WORLD_ID: AtomicU32 = AtomicU32::new(1);
 
+/// The id the next world gets (saved by a sandbox child between
+/// evaluations, see `init::EvaluationState`).
+pub(crate) fn next_world_id() -> u32 {
+    NEXT_WORLD_ID.load(Ordering::Relaxed)
+}
+
+/// Set the id the next world gets (only in a single-threaded sandbox child,
+/// where no world is alive).
+pub(crate) fn set_next_world_id(id: u32) {
+    NEXT_WORLD_ID.store(id, Ordering::Relaxed);
+}
+
 thread_local! {
     static THREAD_DATA: Cell<bool> = const { Cell::new(false) };
 }

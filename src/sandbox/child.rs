@@ -92,11 +92,18 @@ fn unregister_and_close(fds: &[c_int]) {
     }
 }
 
-pub(super) fn run_forked<T, F>(f: F) -> Result<T, SandboxError>
-where
-    T: Serialize + DeserializeOwned,
-    F: FnOnce() -> T,
-{
+/// A forked child and the parent's ends of its two pipes.
+struct Spawned {
+    pid: libc::pid_t,
+    /// The child's results.
+    result: c_int,
+    /// ODE's fatal text, written by the child just before ODE aborts.
+    text: c_int,
+}
+
+/// Fork a sandbox child that runs `body` with the write end of its result
+/// pipe and then leaves with `_exit(0)`.
+fn spawn<B: FnOnce(c_int)>(body: B) -> Result<Spawned, SandboxError> {
     // Make sure ODE is initialised in the parent, so children do not each
     // redo it (and the handlers are in place before any fork).
     crate::ode::init();
@@ -128,7 +135,11 @@ where
     if pid == 0 {
         // Child. The guard's mutex copy is locked by "us"; never touch it.
         std::mem::forget(open);
-        child_main(f, parent, &others, &result, &text);
+        child_setup(parent, &others, &result, &text);
+        body(result.write);
+        // SAFETY: _exit ends the child without running the parent's
+        // destructors or atexit handlers (which belong to the parent).
+        unsafe { libc::_exit(0) }
     }
     // Parent: keep only the read ends (closed and unregistered under the
     // lock, so no concurrent fork sees a stale number).
@@ -136,33 +147,17 @@ where
     close(result.write);
     close(text.write);
     drop(open);
-    let bytes = read_until_eof_or_deadline(result.read, pid);
-    let status = wait(pid);
-    let fatal = read_to_end(text.read);
-    unregister_and_close(&[result.read, text.read]);
-    let status = status?;
-    let bytes = match bytes {
-        Ok(b) => b,
-        Err(ReadError::TimedOut(ms)) => {
-            return Err(SandboxError::Crashed(format!(
-                "timed out after {ms} ms and was killed"
-            )))
-        }
-        Err(ReadError::Io(e)) => return Err(io_err(e)),
-    };
-    decode(&bytes, status, &fatal.unwrap_or_default())
+    Ok(Spawned {
+        pid,
+        result: result.read,
+        text: text.read,
+    })
 }
 
-fn io_err(e: std::io::Error) -> SandboxError {
-    SandboxError::Protocol(format!("reading the child's result: {e}"))
-}
-
-/// The child's whole life: never returns.
-fn child_main<T, F>(f: F, parent: libc::pid_t, others: &[c_int], result: &Pipe, text: &Pipe) -> !
-where
-    T: Serialize,
-    F: FnOnce() -> T,
-{
+/// The start of every child's life: die with the parent thread, close the
+/// pipes of other calls and the read ends of its own, make the wrapper's
+/// state usable after the fork, and route ODE's fatal text to the parent.
+fn child_setup(parent: libc::pid_t, others: &[c_int], result: &Pipe, text: &Pipe) {
     // SAFETY: plain syscalls on descriptors inherited from the parent.
     unsafe {
         libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL as libc::c_ulong);
@@ -179,16 +174,56 @@ where
     crate::ode::after_fork_in_child();
     crate::ode::set_fatal_text_fd(text.write);
     IN_CHILD.with(|c| c.set(true));
-    let out = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+}
+
+pub(super) fn run_forked<T, F>(f: F) -> Result<T, SandboxError>
+where
+    T: Serialize + DeserializeOwned,
+    F: FnOnce() -> T,
+{
+    let child = spawn(|fd| {
+        let (tag, payload) = run_one(f);
+        let mut out = vec![tag];
+        out.extend_from_slice(&payload);
+        write_all(fd, &out);
+    })?;
+    let bytes = read_until_eof_or_deadline(child.result, child.pid);
+    let status = wait(child.pid);
+    let fatal = read_to_end(child.text);
+    unregister_and_close(&[child.result, child.text]);
+    let status = status?;
+    let bytes = match bytes {
+        Ok(b) => b,
+        Err(ReadError::TimedOut(ms)) => return Err(timed_out(ms)),
+        Err(ReadError::Io(e)) => return Err(io_err(e)),
+    };
+    decode(&bytes, status, &fatal.unwrap_or_default())
+}
+
+fn timed_out(ms: u64) -> SandboxError {
+    SandboxError::Crashed(format!("timed out after {ms} ms and was killed"))
+}
+
+fn io_err(e: std::io::Error) -> SandboxError {
+    SandboxError::Protocol(format!("reading the child's result: {e}"))
+}
+
+/// Run `f` in the child: the result's tag and bytes (the JSON value, or the
+/// panic message with its location).
+fn run_one<T, F>(f: F) -> (u8, Vec<u8>)
+where
+    T: Serialize,
+    F: FnOnce() -> T,
+{
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(v) => {
-            let mut buf = vec![TAG_VALUE];
+            let mut buf = Vec::new();
             match serde_json::to_writer(&mut buf, &v) {
-                Ok(()) => buf,
-                Err(e) => {
-                    let mut b = vec![TAG_PANIC];
-                    b.extend_from_slice(format!("serialising the result failed: {e}").as_bytes());
-                    b
-                }
+                Ok(()) => (TAG_VALUE, buf),
+                Err(e) => (
+                    TAG_PANIC,
+                    format!("serialising the result failed: {e}").into_bytes(),
+                ),
             }
         }
         Err(p) => {
@@ -197,15 +232,192 @@ where
                 .ok()
                 .flatten()
                 .unwrap_or_else(|| panic_text(p.as_ref()));
-            let mut b = vec![TAG_PANIC];
-            b.extend_from_slice(text.as_bytes());
-            b
+            (TAG_PANIC, text.into_bytes())
         }
+    }
+}
+
+/// [`super::isolated_batch`] in fork mode: one child evaluates the items in
+/// order and sends one framed result per item (tag, length as `u32` LE,
+/// bytes), so the parent knows which items finished when the child dies.
+/// The item the child died on is run again alone by [`run_forked`] (its
+/// result is then exactly that of [`super::isolated`]), and a new child
+/// continues with the items after it. A child that sends no frame within
+/// the time limit is killed and its item reported as timed out, as
+/// [`run_forked`] does. After a panic the child stops and a new one takes
+/// the rest, so no item runs after an unwind in the same process.
+pub(super) fn run_forked_batch<I, T, F>(items: &[I], f: &F) -> Vec<Result<T, SandboxError>>
+where
+    T: Serialize + DeserializeOwned,
+    F: Fn(&I) -> T,
+{
+    let mut out: Vec<Result<T, SandboxError>> = Vec::with_capacity(items.len());
+    while out.len() < items.len() {
+        let start = out.len();
+        let rest = &items[start..];
+        if rest.len() == 1 {
+            out.push(run_forked(|| f(&rest[0])));
+            continue;
+        }
+        let child = match spawn(|fd| batch_child(rest, f, fd)) {
+            Ok(c) => c,
+            Err(_) => {
+                // As one call per item would: try this item alone (it gets
+                // the same Spawn error if forking still fails).
+                out.push(run_forked(|| f(&rest[0])));
+                continue;
+            }
+        };
+        let mut frames = FrameReader::new(child.result);
+        let mut stopped_after_panic = false;
+        let ending = loop {
+            match frames.next() {
+                Ok(Some((tag, payload))) => {
+                    out.push(decode_frame(tag, &payload));
+                    if tag != TAG_VALUE {
+                        stopped_after_panic = true;
+                        break Ok(());
+                    }
+                    if out.len() == items.len() {
+                        break Ok(());
+                    }
+                }
+                Ok(None) => break Ok(()),
+                Err(e) => break Err(e),
+            }
+        };
+        if ending.is_err() {
+            // SAFETY: `pid` is our child, not yet reaped (so the pid cannot
+            // have been reused); killing an already dead child is harmless.
+            unsafe { libc::kill(child.pid, libc::SIGKILL) };
+        }
+        // The exit status does not matter here: a child that did not finish
+        // its items is replaced whatever the reason.
+        let _ = wait(child.pid);
+        let _ = read_to_end(child.text);
+        unregister_and_close(&[child.result, child.text]);
+        match ending {
+            Err(ReadError::TimedOut(ms)) => out.push(Err(timed_out(ms))),
+            // Anything else that stopped this child before the end of the
+            // batch (a crash, an exit, a read error): the next item again,
+            // alone in a fresh child.
+            _ if out.len() == items.len() || stopped_after_panic => {}
+            _ => {
+                let k = out.len();
+                out.push(run_forked(|| f(&items[k])));
+            }
+        }
+    }
+    out
+}
+
+/// The batch child's loop: every item in a state equal to the one the
+/// child had at the fork as far as the wrapper can restore it (see
+/// `crate::ode::EvaluationState`); stops after the first panic.
+fn batch_child<I, T, F>(items: &[I], f: &F, fd: c_int)
+where
+    T: Serialize,
+    F: Fn(&I) -> T,
+{
+    let at_fork = crate::ode::EvaluationState::save();
+    for (k, item) in items.iter().enumerate() {
+        if k > 0 {
+            at_fork.restore();
+        }
+        let (tag, payload) = run_one(|| f(item));
+        let mut frame = Vec::with_capacity(payload.len() + 5);
+        frame.push(tag);
+        frame.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+        frame.extend_from_slice(&payload);
+        write_all(fd, &frame);
+        if tag != TAG_VALUE {
+            return;
+        }
+    }
+}
+
+fn decode_frame<T: DeserializeOwned>(tag: u8, payload: &[u8]) -> Result<T, SandboxError> {
+    let mut bytes = vec![tag];
+    bytes.extend_from_slice(payload);
+    decode(&bytes, Exit::Code(0), &[])
+}
+
+/// Reads length-prefixed frames from a batch child, with the time limit
+/// counted from the previous frame (a limit per evaluation, as for
+/// [`run_forked`]).
+struct FrameReader {
+    fd: c_int,
+    buf: Vec<u8>,
+}
+
+impl FrameReader {
+    fn new(fd: c_int) -> Self {
+        FrameReader {
+            fd,
+            buf: Vec::new(),
+        }
+    }
+
+    /// The next complete frame, or `None` at end-of-file (a partial frame
+    /// left at EOF is dropped: its item did not finish).
+    fn next(&mut self) -> Result<Option<(u8, Vec<u8>)>, ReadError> {
+        let limit = TIMEOUT_MS.load(Ordering::SeqCst);
+        let start = Instant::now();
+        let mut chunk = [0u8; 8192];
+        loop {
+            if self.buf.len() >= 5 {
+                let len = u32::from_le_bytes([self.buf[1], self.buf[2], self.buf[3], self.buf[4]])
+                    as usize;
+                if self.buf.len() >= 5 + len {
+                    let tag = self.buf[0];
+                    let payload = self.buf[5..5 + len].to_vec();
+                    self.buf.drain(..5 + len);
+                    return Ok(Some((tag, payload)));
+                }
+            }
+            if limit > 0 {
+                let left = limit.saturating_sub(start.elapsed().as_millis() as u64);
+                if left == 0 {
+                    return Err(ReadError::TimedOut(limit));
+                }
+                if !poll_readable(self.fd, left)? {
+                    continue;
+                }
+            }
+            // SAFETY: `chunk` is writable for its length.
+            let n = unsafe { libc::read(self.fd, chunk.as_mut_ptr().cast(), chunk.len()) };
+            if n > 0 {
+                self.buf.extend_from_slice(&chunk[..n as usize]);
+            } else if n == 0 {
+                return Ok(None);
+            } else {
+                let e = std::io::Error::last_os_error();
+                if e.raw_os_error() != Some(libc::EINTR) {
+                    return Err(ReadError::Io(e));
+                }
+            }
+        }
+    }
+}
+
+/// Wait up to `ms` for `fd` to become readable (or reach EOF); `false` when
+/// the wait ended without it (a timeout or a signal).
+fn poll_readable(fd: c_int, ms: u64) -> Result<bool, ReadError> {
+    let mut pfd = libc::pollfd {
+        fd,
+        events: libc::POLLIN,
+        revents: 0,
     };
-    write_all(result.write, &out);
-    // SAFETY: _exit ends the child without running the parent's
-    // destructors or atexit handlers (which belong to the parent).
-    unsafe { libc::_exit(0) }
+    // SAFETY: one valid pollfd.
+    let r = unsafe { libc::poll(&mut pfd, 1, ms.min(i32::MAX as u64) as c_int) };
+    if r < 0 {
+        let e = std::io::Error::last_os_error();
+        if e.raw_os_error() == Some(libc::EINTR) {
+            return Ok(false);
+        }
+        return Err(ReadError::Io(e));
+    }
+    Ok(r > 0)
 }
 
 fn write_all(fd: c_int, mut bytes: &[u8]) {

@@ -129,6 +129,39 @@ where
     }
 }
 
+/// Run `f` on each item, each as if by its own [`isolated`] call, but in
+/// far fewer child processes: one child evaluates the items in order and
+/// sends each result as soon as it has it.
+///
+/// The results are those of `items.iter().map(|i| isolated(|| f(i)))`:
+/// * an item that does not end the child gets the value (or panic) `f`
+///   gives it in that child, which starts every item from the state the
+///   child had at the fork (see "One child, many evaluations" in the module
+///   docs);
+/// * the item a child dies on (an abort, an exit) is run again alone by
+///   [`isolated`], so its error is exactly [`isolated`]'s, and a fresh
+///   child takes the items after it; after a panic the child also stops and
+///   a fresh one takes the rest;
+/// * the time limit of [`set_timeout`] applies to each item: a child that
+///   sends no result within it is killed, the item reported as timed out,
+///   and a fresh child takes the rest.
+///
+/// ```
+/// let r = nepso::sandbox::isolated_batch(&[1.0f64, 2.0, 3.0], |x| x * 0.1);
+/// let r: Vec<f64> = r.into_iter().map(Result::unwrap).collect();
+/// assert_eq!(r, vec![1.0 * 0.1, 2.0 * 0.1, 3.0 * 0.1]);
+/// ```
+pub fn isolated_batch<I, T, F>(items: &[I], f: F) -> Vec<Result<T, SandboxError>>
+where
+    T: Serialize + DeserializeOwned,
+    F: Fn(&I) -> T,
+{
+    match mode() {
+        Mode::Fork => child::run_forked_batch(items, &f),
+        Mode::InProcess => items.iter().map(|i| run_in_process(|| f(i))).collect(),
+    }
+}
+
 /// Run `f` here, catching a panic (the [`Mode::InProcess`] path).
 pub fn run_in_process<T, F>(f: F) -> Result<T, SandboxError>
 where

@@ -1,0 +1,183 @@
+//! `sandbox::isolated_batch`: the results of one `isolated` call per item,
+//! from far fewer child processes.
+
+use nepso::sandbox::{isolated, isolated_batch, SandboxError};
+
+/// What an item asks the child to do.
+#[derive(Clone, Copy, Debug)]
+enum Job {
+    Value(u32),
+    Panic,
+    OdeAbort,
+    Exit(i32),
+    ExitZero,
+    NotFinite,
+}
+
+fn run(job: &Job) -> f64 {
+    match *job {
+        Job::Value(k) => k as f64 * 0.1,
+        Job::Panic => panic!("item panics"),
+        Job::OdeAbort => nepso::ode::test_aid::trigger_ode_assertion(),
+        Job::Exit(c) => std::process::exit(c),
+        Job::ExitZero => std::process::exit(0),
+        Job::NotFinite => f64::NAN,
+    }
+}
+
+fn one_by_one<I, T, F>(items: &[I], f: F) -> Vec<Result<T, SandboxError>>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned,
+    F: Fn(&I) -> T,
+{
+    items.iter().map(|i| isolated(|| f(i))).collect()
+}
+
+fn same(a: &[Result<f64, SandboxError>], b: &[Result<f64, SandboxError>]) {
+    assert_eq!(a.len(), b.len());
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        match (x, y) {
+            (Ok(x), Ok(y)) => assert_eq!(x.to_bits(), y.to_bits(), "item {k}"),
+            _ => assert_eq!(x, y, "item {k}"),
+        }
+    }
+}
+
+#[test]
+fn every_kind_of_ending_gives_the_result_of_one_call_per_item() {
+    use Job::*;
+    let jobs = [
+        Value(1),
+        Value(2),
+        OdeAbort,
+        Value(3),
+        Panic,
+        Value(4),
+        Exit(3),
+        NotFinite,
+        Value(5),
+        ExitZero,
+        Value(6),
+        OdeAbort,
+        OdeAbort,
+        Value(7),
+    ];
+    let batch = isolated_batch(&jobs, run);
+    same(&batch, &one_by_one(&jobs, run));
+    // And the errors are the documented ones, ODE's text included.
+    assert!(
+        matches!(&batch[2], Err(SandboxError::Crashed(m)) if m.contains("bSafeNormalize4Fault"))
+    );
+    assert!(matches!(&batch[4], Err(SandboxError::Panicked(m)) if m.contains("item panics")));
+    assert!(matches!(&batch[6], Err(SandboxError::Crashed(m)) if m.contains("status 3")));
+    assert!(matches!(&batch[7], Err(SandboxError::Protocol(_))));
+    assert!(matches!(&batch[9], Err(SandboxError::Crashed(m)) if m.contains("without sending")));
+    assert_eq!(
+        batch[13].as_ref().unwrap().to_bits(),
+        (7.0f64 * 0.1).to_bits()
+    );
+}
+
+#[test]
+fn items_share_a_child_until_one_ends_it() {
+    // SAFETY: getpid has no preconditions.
+    let pid = |job: &Job| -> i32 {
+        let p = unsafe { libc::getpid() };
+        run(job);
+        p
+    };
+    use Job::*;
+    let jobs = [Value(0), Value(1), Value(2), OdeAbort, Value(3), Value(4)];
+    let r = isolated_batch(&jobs, pid);
+    let p: Vec<Option<i32>> = r.iter().map(|r| r.as_ref().ok().copied()).collect();
+    assert_eq!(p[0], p[1]);
+    assert_eq!(p[1], p[2]);
+    assert!(p[3].is_none());
+    assert_eq!(p[4], p[5]);
+    assert_ne!(p[2], p[4], "a fresh child after the crash");
+    // SAFETY: as above.
+    assert_ne!(p[0], Some(unsafe { libc::getpid() }), "not in this process");
+}
+
+#[test]
+fn the_wrappers_process_state_is_restored_before_each_item() {
+    // Each item reads ODE's global seed, the kept messages and the next
+    // world id, then changes all three: every item must see the values of
+    // the fork, as a child of its own would.
+    nepso::ode::set_rand_seed(12345);
+    let _ = nepso::ode::take_messages();
+    let probe = |k: &u64| -> (u64, usize, bool) {
+        let seed = nepso::ode::rand_seed();
+        let kept = nepso::ode::take_messages().len();
+        nepso::ode::emit_test_message(1, "a message of an earlier item");
+        nepso::ode::set_rand_seed(*k + 1000);
+        let a = format!("{:?}", nepso::ode::World::new().unwrap().create_body());
+        (seed, kept, a.is_empty())
+    };
+    let items: Vec<u64> = (0..5).collect();
+    let batch: Vec<_> = isolated_batch(&items, probe)
+        .into_iter()
+        .map(Result::unwrap)
+        .collect();
+    let alone: Vec<_> = one_by_one(&items, probe)
+        .into_iter()
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(batch, alone);
+    assert!(batch
+        .iter()
+        .all(|&(seed, kept, _)| seed == 12345 && kept == 0));
+    // The world id shows in a handle's debug text: the same in each item.
+    let ids: Vec<String> = isolated_batch(&items, |_| {
+        format!("{:?}", nepso::ode::World::new().unwrap().create_body())
+    })
+    .into_iter()
+    .map(Result::unwrap)
+    .collect();
+    assert!(ids.windows(2).all(|w| w[0] == w[1]), "{ids:?}");
+}
+
+#[test]
+fn empty_and_single_batches() {
+    let none: Vec<Result<f64, _>> = isolated_batch(&[] as &[Job], run);
+    assert!(none.is_empty());
+    same(
+        &isolated_batch(&[Job::OdeAbort], run),
+        &one_by_one(&[Job::OdeAbort], run),
+    );
+}
+
+#[test]
+fn large_results_in_a_batch_do_not_deadlock() {
+    let r = isolated_batch(&[3u32, 1, 2], |&n| -> Vec<f64> {
+        (0..n * 100_000).map(|i| i as f64).collect()
+    });
+    let lens: Vec<usize> = r.into_iter().map(|v| v.unwrap().len()).collect();
+    assert_eq!(lens, vec![300_000, 100_000, 200_000]);
+}
+
+#[test]
+fn concurrent_batches_from_threads() {
+    std::thread::scope(|s| {
+        let hs: Vec<_> = (0..4u32)
+            .map(|i| {
+                s.spawn(move || {
+                    let jobs: Vec<Job> = (0..6)
+                        .map(|k| {
+                            if k == 2 {
+                                Job::OdeAbort
+                            } else {
+                                Job::Value(i * 100 + k)
+                            }
+                        })
+                        .collect();
+                    (isolated_batch(&jobs, run), one_by_one(&jobs, run))
+                })
+            })
+            .collect();
+        for h in hs {
+            let (a, b) = h.join().unwrap();
+            same(&a, &b);
+        }
+    });
+}
