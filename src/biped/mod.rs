@@ -210,7 +210,13 @@ impl BipedProblem {
         if !self.config.isolate {
             return f();
         }
-        match crate::sandbox::isolated(f) {
+        self.settle(crate::sandbox::isolated(f))
+    }
+
+    /// The outcome of an isolated evaluation: a sandbox failure becomes the
+    /// failure fitness with a `failed:<reason>` tag.
+    fn settle(&self, r: Result<Outcome, SandboxError>) -> Outcome {
+        match r {
             Ok(o) => o,
             Err(e) => Outcome {
                 value: self.config.fitness.failure_fitness,
@@ -225,6 +231,42 @@ impl BipedProblem {
                 error: Some(e.to_string()),
             },
         }
+    }
+
+    /// [`Self::outcome`] of every position, in order, and equal to it
+    /// position by position: with isolation on, each chunk of the batch is
+    /// evaluated in one child process ([`crate::sandbox::isolated_batch`])
+    /// instead of one process per position. The chunks (about two per
+    /// worker thread, so that threads still balance episodes of very
+    /// different lengths) run in parallel.
+    pub fn outcomes(&self, xs: &[Vec<f64>]) -> Vec<Outcome> {
+        let in_process = |x: &Vec<f64>| {
+            if self.crn.is_empty() {
+                self.outcome_in_process(x, None)
+            } else {
+                self.robust_outcome_in_process(x)
+            }
+        };
+        if !self.config.isolate {
+            // rayon's indexed collect keeps input order; each evaluation
+            // builds its own world, so results do not depend on the thread
+            // count.
+            return xs.par_iter().map(in_process).collect();
+        }
+        let chunk = xs
+            .len()
+            .div_ceil(2 * rayon::current_num_threads().max(1))
+            .max(1);
+        let chunks: Vec<Vec<Outcome>> = xs
+            .par_chunks(chunk)
+            .map(|c| {
+                crate::sandbox::isolated_batch(c, in_process)
+                    .into_iter()
+                    .map(|r| self.settle(r))
+                    .collect()
+            })
+            .collect();
+        chunks.into_iter().flatten().collect()
     }
 
     /// Evaluate `params` once more, write its trajectory CSV and gait picture
@@ -264,8 +306,12 @@ impl Problem for BipedProblem {
         }
     }
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
-        // rayon's indexed collect keeps input order; each evaluation builds
-        // its own world, so results do not depend on the thread count.
-        xs.par_iter().map(|x| self.evaluate(x)).collect()
+        self.outcomes(xs)
+            .into_iter()
+            .map(|o| Evaluation {
+                value: o.value,
+                tag: Some(o.tag),
+            })
+            .collect()
     }
 }
