@@ -1,7 +1,7 @@
 //! `sandbox::isolated_batch`: the results of one `isolated` call per item,
 //! from far fewer child processes.
 
-use nepso::sandbox::{isolated, isolated_batch, SandboxError};
+use nepso::sandbox::{isolated, isolated_batch, SandboxError, Workers};
 
 /// What an item asks the child to do.
 #[derive(Clone, Copy, Debug)]
@@ -172,6 +172,136 @@ fn concurrent_batches_from_threads() {
                         })
                         .collect();
                     (isolated_batch(&jobs, run), one_by_one(&jobs, run))
+                })
+            })
+            .collect();
+        for h in hs {
+            let (a, b) = h.join().unwrap();
+            same(&a, &b);
+        }
+    });
+}
+
+/// A job as a parameter vector, for `Workers`.
+fn as_vector(job: &Job) -> Vec<f64> {
+    match *job {
+        Job::Value(k) => vec![0.0, k as f64],
+        Job::Panic => vec![1.0],
+        Job::OdeAbort => vec![2.0],
+        Job::Exit(c) => vec![3.0, c as f64],
+        Job::ExitZero => vec![4.0],
+        Job::NotFinite => vec![5.0],
+    }
+}
+
+fn run_vector(x: &[f64]) -> f64 {
+    let job = match x[0] as u32 {
+        0 => Job::Value(x[1] as u32),
+        1 => Job::Panic,
+        2 => Job::OdeAbort,
+        3 => Job::Exit(x[1] as i32),
+        4 => Job::ExitZero,
+        _ => Job::NotFinite,
+    };
+    run(&job)
+}
+
+#[test]
+fn workers_give_the_result_of_one_call_per_vector() {
+    use Job::*;
+    let jobs = [
+        Value(1),
+        OdeAbort,
+        Value(3),
+        Panic,
+        Value(4),
+        Exit(3),
+        NotFinite,
+        ExitZero,
+        Value(6),
+        OdeAbort,
+        OdeAbort,
+        Value(7),
+    ];
+    let xs: Vec<Vec<f64>> = jobs.iter().map(as_vector).collect();
+    let w = Workers::new();
+    let want = one_by_one(&jobs, run);
+    // Twice: the second call reuses the workers the first left.
+    same(&w.run(&xs, run_vector), &want);
+    same(&w.run(&xs, run_vector), &want);
+    // Bits of the vector arrive exactly (another function: other workers).
+    let odd = vec![vec![0.1 + 0.2, -0.0, 5e-324, f64::MAX]];
+    let back = Workers::new().run(&odd, |x: &[f64]| x.to_vec());
+    let back = back[0].as_ref().unwrap();
+    assert!(back
+        .iter()
+        .zip(&odd[0])
+        .all(|(a, b)| a.to_bits() == b.to_bits()));
+}
+
+#[test]
+fn a_worker_outlives_the_call_and_a_dead_one_is_replaced() {
+    // SAFETY (both closures): getpid has no preconditions.
+    let pid = |_: &[f64]| -> i32 { unsafe { libc::getpid() } };
+    let w = Workers::new();
+    let xs = vec![vec![0.0]; 3];
+    let first: Vec<i32> = w.run(&xs, pid).into_iter().map(Result::unwrap).collect();
+    let again: Vec<i32> = w.run(&xs, pid).into_iter().map(Result::unwrap).collect();
+    assert!(
+        first.iter().chain(&again).all(|&p| p == first[0]),
+        "{first:?} {again:?}"
+    );
+    // SAFETY: as above.
+    assert_ne!(first[0], unsafe { libc::getpid() });
+    // Kill the idle worker behind the pool's back: the next call still
+    // gives every vector its result, from a new worker.
+    // SAFETY: the pid is that worker's, a child of this process not yet
+    // reaped (the pool reaps it).
+    unsafe { libc::kill(first[0], libc::SIGKILL) };
+    std::thread::sleep(std::time::Duration::from_millis(50));
+    let after: Vec<i32> = w.run(&xs, pid).into_iter().map(Result::unwrap).collect();
+    assert!(
+        after.iter().all(|&p| p == after[0] && p != first[0]),
+        "{after:?}"
+    );
+}
+
+#[test]
+fn workers_restore_the_wrappers_process_state_before_each_vector() {
+    nepso::ode::set_rand_seed(777);
+    let probe = |x: &[f64]| -> (u64, usize) {
+        let seed = nepso::ode::rand_seed();
+        let kept = nepso::ode::take_messages().len();
+        nepso::ode::emit_test_message(1, "a message of an earlier vector");
+        nepso::ode::set_rand_seed(x[0] as u64);
+        (seed, kept)
+    };
+    let xs: Vec<Vec<f64>> = (0..4).map(|k| vec![k as f64]).collect();
+    let w = Workers::new();
+    for r in w.run(&xs, probe).into_iter().chain(w.run(&xs, probe)) {
+        assert_eq!(r.unwrap(), (777, 0));
+    }
+}
+
+#[test]
+fn workers_from_threads() {
+    let w = Workers::new();
+    std::thread::scope(|s| {
+        let hs: Vec<_> = (0..4u32)
+            .map(|i| {
+                let w = &w;
+                s.spawn(move || {
+                    let jobs: Vec<Job> = (0..6)
+                        .map(|k| {
+                            if k == 2 {
+                                Job::OdeAbort
+                            } else {
+                                Job::Value(i * 100 + k)
+                            }
+                        })
+                        .collect();
+                    let xs: Vec<Vec<f64>> = jobs.iter().map(as_vector).collect();
+                    (w.run(&xs, run_vector), one_by_one(&jobs, run))
                 })
             })
             .collect();

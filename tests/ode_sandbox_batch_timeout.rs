@@ -29,5 +29,25 @@ fn a_hung_item_is_killed_and_the_rest_still_run() {
     assert_eq!(r[4..], [Ok(3), Ok(4)]);
     // The same text as one call with its own child.
     assert_eq!(r[3], isolated(|| work(&1)));
-    set_timeout(None);
+}
+
+#[test]
+fn a_hung_vector_kills_its_worker_and_the_rest_still_run() {
+    // Both tests set the same limit, so their order does not matter.
+    set_timeout(Some(Duration::from_millis(400)));
+    let work = |x: &[f64]| -> u32 {
+        if x[0] == 1.0 {
+            loop {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        }
+        std::thread::sleep(Duration::from_millis(150));
+        x[0] as u32
+    };
+    let xs: Vec<Vec<f64>> = [0.0, 2.0, 5.0, 1.0, 3.0].iter().map(|&v| vec![v]).collect();
+    let r = nepso::sandbox::Workers::new().run(&xs, work);
+    assert_eq!(r[..3], [Ok(0), Ok(2), Ok(5)]);
+    assert_eq!(r[3], isolated(|| work(&[1.0])));
+    assert!(matches!(&r[3], Err(SandboxError::Crashed(why)) if why.contains("timed out")));
+    assert_eq!(r[4], Ok(3));
 }

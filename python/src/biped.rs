@@ -9,7 +9,6 @@ use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The tags `BipedProblem::outcome` gives when the sandbox, not the episode,
@@ -229,8 +228,9 @@ fn evaluate_many<'py>(
                 .map_err(|e| PyValueError::new_err(format!("params[{i}]: {}", e.value(py))))
         })
         .collect::<PyResult<Vec<_>>>()?;
-    let outcomes: Vec<Outcome> =
-        py.allow_threads(|| xs.par_iter().map(|x| problem.outcome(x)).collect());
+    // Chunks of the list share sandbox children; each outcome is the one
+    // of its own `outcome` call (nepso::sandbox::isolated_batch).
+    let outcomes: Vec<Outcome> = py.allow_threads(|| problem.outcomes(&xs));
     if raise {
         if let Some((i, o)) = outcomes.iter().enumerate().find(|(_, o)| crashed(o)) {
             return Err(crash_error(o, Some(i)));

@@ -62,6 +62,9 @@ pub struct BipedProblem {
     /// The robust objective's common random numbers: one multiplier vector
     /// per episode (empty when `robust.episodes = 0`).
     crn: Vec<Vec<f64>>,
+    /// The sandbox workers of [`Self::outcomes`]: forked on first use, they
+    /// keep a copy of this (immutable) problem.
+    workers: crate::sandbox::Workers,
 }
 
 impl BipedProblem {
@@ -84,6 +87,7 @@ impl BipedProblem {
             space,
             bounds,
             crn,
+            workers: crate::sandbox::Workers::new(),
         })
     }
 
@@ -234,13 +238,14 @@ impl BipedProblem {
     }
 
     /// [`Self::outcome`] of every position, in order, and equal to it
-    /// position by position: with isolation on, each chunk of the batch is
-    /// evaluated in one child process ([`crate::sandbox::isolated_batch`])
-    /// instead of one process per position. The chunks (about two per
-    /// worker thread, so that threads still balance episodes of very
-    /// different lengths) run in parallel.
+    /// position by position. With isolation on, the positions go to
+    /// persistent sandbox workers ([`crate::sandbox::Workers`], forked once
+    /// per problem and worker thread) instead of a child process each: a
+    /// fork costs more than a short episode. The batch is split into chunks
+    /// (about two per worker thread, so that threads still balance episodes
+    /// of very different lengths) that run in parallel.
     pub fn outcomes(&self, xs: &[Vec<f64>]) -> Vec<Outcome> {
-        let in_process = |x: &Vec<f64>| {
+        let in_process = |x: &[f64]| {
             if self.crn.is_empty() {
                 self.outcome_in_process(x, None)
             } else {
@@ -251,7 +256,7 @@ impl BipedProblem {
             // rayon's indexed collect keeps input order; each evaluation
             // builds its own world, so results do not depend on the thread
             // count.
-            return xs.par_iter().map(in_process).collect();
+            return xs.par_iter().map(|x| in_process(x)).collect();
         }
         let chunk = xs
             .len()
@@ -260,7 +265,8 @@ impl BipedProblem {
         let chunks: Vec<Vec<Outcome>> = xs
             .par_chunks(chunk)
             .map(|c| {
-                crate::sandbox::isolated_batch(c, in_process)
+                self.workers
+                    .run(c, in_process)
                     .into_iter()
                     .map(|r| self.settle(r))
                     .collect()

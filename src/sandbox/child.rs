@@ -104,6 +104,18 @@ struct Spawned {
 /// Fork a sandbox child that runs `body` with the write end of its result
 /// pipe and then leaves with `_exit(0)`.
 fn spawn<B: FnOnce(c_int)>(body: B) -> Result<Spawned, SandboxError> {
+    spawn_with_commands(false, |result, _| body(result)).map(|(s, _)| s)
+}
+
+/// [`spawn`], with a command channel when `commands` is set: a Unix
+/// socket pair whose child end `body` gets as its second argument (-1
+/// without one) and whose parent end is returned. A socket rather than a
+/// pipe so that the parent can write with `MSG_NOSIGNAL`: a dead worker
+/// must be an error to handle, not a SIGPIPE that ends the process.
+fn spawn_with_commands<B: FnOnce(c_int, c_int)>(
+    commands: bool,
+    body: B,
+) -> Result<(Spawned, c_int), SandboxError> {
     // Make sure ODE is initialised in the parent, so children do not each
     // redo it (and the handlers are in place before any fork).
     crate::ode::init();
@@ -118,8 +130,44 @@ fn spawn<B: FnOnce(c_int)>(body: B) -> Result<Spawned, SandboxError> {
             return Err(e);
         }
     };
+    let cmd = if commands {
+        let mut fds = [0 as c_int; 2];
+        // SAFETY: `fds` has room for the two descriptors socketpair writes.
+        let r = unsafe {
+            libc::socketpair(
+                libc::AF_UNIX,
+                libc::SOCK_STREAM | libc::SOCK_CLOEXEC,
+                0,
+                fds.as_mut_ptr(),
+            )
+        };
+        if r != 0 {
+            let e = std::io::Error::last_os_error();
+            for fd in [result.read, result.write, text.read, text.write] {
+                close(fd);
+            }
+            return Err(SandboxError::Spawn(format!("socketpair: {e}")));
+        }
+        Some(Pipe {
+            read: fds[1],
+            write: fds[0],
+        })
+    } else {
+        None
+    };
     let others: Vec<c_int> = open.clone();
     open.extend([result.read, result.write, text.read, text.write]);
+    if let Some(c) = &cmd {
+        open.extend([c.read, c.write]);
+    }
+    let all_fds = |open: &mut Vec<c_int>| {
+        let mut v = vec![result.read, result.write, text.read, text.write];
+        if let Some(c) = &cmd {
+            v.extend([c.read, c.write]);
+        }
+        open.retain(|fd| !v.contains(fd));
+        v
+    };
     // SAFETY: getpid has no preconditions.
     let parent = unsafe { libc::getpid() };
     // SAFETY: fork is called with OPEN_FDS held by this thread, so no other
@@ -128,15 +176,24 @@ fn spawn<B: FnOnce(c_int)>(body: B) -> Result<Spawned, SandboxError> {
     let pid = unsafe { libc::fork() };
     if pid < 0 {
         let err = std::io::Error::last_os_error();
+        for fd in all_fds(&mut open) {
+            close(fd);
+        }
         drop(open);
-        unregister_and_close(&[result.read, result.write, text.read, text.write]);
         return Err(SandboxError::Spawn(format!("fork: {err}")));
     }
     if pid == 0 {
         // Child. The guard's mutex copy is locked by "us"; never touch it.
         std::mem::forget(open);
         child_setup(parent, &others, &result, &text);
-        body(result.write);
+        let cmd_fd = match &cmd {
+            Some(c) => {
+                close(c.write);
+                c.read
+            }
+            None => -1,
+        };
+        body(result.write, cmd_fd);
         // SAFETY: _exit ends the child without running the parent's
         // destructors or atexit handlers (which belong to the parent).
         unsafe { libc::_exit(0) }
@@ -146,12 +203,23 @@ fn spawn<B: FnOnce(c_int)>(body: B) -> Result<Spawned, SandboxError> {
     open.retain(|fd| *fd != result.write && *fd != text.write);
     close(result.write);
     close(text.write);
+    let cmd_fd = match &cmd {
+        Some(c) => {
+            open.retain(|fd| *fd != c.read);
+            close(c.read);
+            c.write
+        }
+        None => -1,
+    };
     drop(open);
-    Ok(Spawned {
-        pid,
-        result: result.read,
-        text: text.read,
-    })
+    Ok((
+        Spawned {
+            pid,
+            result: result.read,
+            text: text.read,
+        },
+        cmd_fd,
+    ))
 }
 
 /// The start of every child's life: die with the parent thread, close the
@@ -334,6 +402,208 @@ where
             return;
         }
     }
+}
+
+/// A persistent worker: a child that evaluates the candidates it is sent,
+/// one frame back per candidate.
+struct Worker {
+    child: Spawned,
+    /// The parent's end of the command socket.
+    cmd: c_int,
+    frames: FrameReader,
+}
+
+impl Worker {
+    /// Kill (if still alive) and reap the worker, and close its descriptors.
+    fn retire(self) {
+        // SAFETY: `pid` is our child, not yet reaped (so the pid cannot have
+        // been reused); killing an already dead child is harmless.
+        unsafe { libc::kill(self.child.pid, libc::SIGKILL) };
+        let _ = wait(self.child.pid);
+        unregister_and_close(&[self.child.result, self.child.text, self.cmd]);
+    }
+
+    /// Send one candidate: its length and its components' bits.
+    fn send(&self, x: &[f64]) -> bool {
+        let mut msg = Vec::with_capacity(4 + 8 * x.len());
+        msg.extend_from_slice(&(x.len() as u32).to_le_bytes());
+        for v in x {
+            msg.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+        let mut bytes = &msg[..];
+        while !bytes.is_empty() {
+            // SAFETY: `bytes` is a valid buffer of the given length; the
+            // socket is ours. MSG_NOSIGNAL: a dead worker gives EPIPE.
+            let n = unsafe {
+                libc::send(
+                    self.cmd,
+                    bytes.as_ptr().cast(),
+                    bytes.len(),
+                    libc::MSG_NOSIGNAL,
+                )
+            };
+            if n > 0 {
+                bytes = &bytes[n as usize..];
+            } else if n < 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::EINTR) {
+                continue;
+            } else {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// The idle workers of a [`super::Workers`].
+#[derive(Default)]
+pub(super) struct Pool {
+    idle: Mutex<Vec<Worker>>,
+}
+
+impl Pool {
+    /// [`super::Workers::run`] in fork mode.
+    pub(super) fn run<T, F>(&self, items: &[Vec<f64>], f: &F) -> Vec<Result<T, SandboxError>>
+    where
+        T: Serialize + DeserializeOwned,
+        F: Fn(&[f64]) -> T,
+    {
+        let mut out = Vec::with_capacity(items.len());
+        let mut worker: Option<Worker> = None;
+        for x in items {
+            if worker.is_none() {
+                worker = self.take().or_else(|| spawn_worker(f).ok());
+            }
+            let Some(w) = worker.as_mut() else {
+                // No worker could be started: as one call would.
+                out.push(run_forked(|| f(x)));
+                continue;
+            };
+            let reply = if w.send(x) { w.frames.next() } else { Ok(None) };
+            match reply {
+                Ok(Some((tag, payload))) => {
+                    out.push(decode_frame(tag, &payload));
+                    if tag != TAG_VALUE {
+                        // The worker stops after a panic.
+                        if let Some(w) = worker.take() {
+                            w.retire();
+                        }
+                    }
+                }
+                Err(ReadError::TimedOut(ms)) => {
+                    if let Some(w) = worker.take() {
+                        w.retire();
+                    }
+                    out.push(Err(timed_out(ms)));
+                }
+                // The worker died on this candidate (or before it: e.g.
+                // killed with the thread that forked it): this candidate
+                // again, alone in a fresh child, for exactly its error.
+                Ok(None) | Err(ReadError::Io(_)) => {
+                    if let Some(w) = worker.take() {
+                        w.retire();
+                    }
+                    out.push(run_forked(|| f(x)));
+                }
+            }
+        }
+        if let Some(w) = worker {
+            self.idle.lock().unwrap_or_else(|e| e.into_inner()).push(w);
+        }
+        out
+    }
+
+    /// An idle worker that is still alive.
+    fn take(&self) -> Option<Worker> {
+        let mut idle = self.idle.lock().unwrap_or_else(|e| e.into_inner());
+        while let Some(w) = idle.pop() {
+            let mut status: c_int = 0;
+            // SAFETY: `pid` is our child; WNOHANG does not block.
+            if unsafe { libc::waitpid(w.child.pid, &mut status, libc::WNOHANG) } == 0 {
+                return Some(w);
+            }
+            // It has ended (and is now reaped): close its descriptors.
+            unregister_and_close(&[w.child.result, w.child.text, w.cmd]);
+        }
+        None
+    }
+}
+
+impl Drop for Pool {
+    fn drop(&mut self) {
+        let idle = std::mem::take(self.idle.get_mut().unwrap_or_else(|e| e.into_inner()));
+        for w in idle {
+            w.retire();
+        }
+    }
+}
+
+fn spawn_worker<T, F>(f: &F) -> Result<Worker, SandboxError>
+where
+    T: Serialize,
+    F: Fn(&[f64]) -> T,
+{
+    let (child, cmd) = spawn_with_commands(true, |result, cmd| worker_child(f, cmd, result))?;
+    Ok(Worker {
+        frames: FrameReader::new(child.result),
+        child,
+        cmd,
+    })
+}
+
+/// The worker's loop: read a candidate, evaluate it in the state of the
+/// fork (see `crate::ode::EvaluationState`), send the frame; end at the
+/// end of the command stream or after a panic.
+fn worker_child<T, F>(f: &F, cmd: c_int, result: c_int)
+where
+    T: Serialize,
+    F: Fn(&[f64]) -> T,
+{
+    let at_fork = crate::ode::EvaluationState::save();
+    let mut first = true;
+    loop {
+        let mut len = [0u8; 4];
+        if !read_exact(cmd, &mut len) {
+            return;
+        }
+        let mut raw = vec![0u8; 8 * u32::from_le_bytes(len) as usize];
+        if !read_exact(cmd, &mut raw) {
+            return;
+        }
+        let x: Vec<f64> = raw
+            .chunks_exact(8)
+            .map(|b| f64::from_bits(u64::from_le_bytes(b.try_into().expect("8 bytes"))))
+            .collect();
+        if !first {
+            at_fork.restore();
+        }
+        first = false;
+        let (tag, payload) = run_one(|| f(&x));
+        let mut frame = Vec::with_capacity(payload.len() + 5);
+        frame.push(tag);
+        frame.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+        frame.extend_from_slice(&payload);
+        write_all(result, &frame);
+        if tag != TAG_VALUE {
+            return;
+        }
+    }
+}
+
+/// Fill `buf` from `fd`; `false` at end-of-file or on an error.
+fn read_exact(fd: c_int, buf: &mut [u8]) -> bool {
+    let mut got = 0;
+    while got < buf.len() {
+        // SAFETY: the rest of `buf` is writable for its length.
+        let n = unsafe { libc::read(fd, buf[got..].as_mut_ptr().cast(), buf.len() - got) };
+        if n > 0 {
+            got += n as usize;
+        } else if n < 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::EINTR) {
+            continue;
+        } else {
+            return false;
+        }
+    }
+    true
 }
 
 fn decode_frame<T: DeserializeOwned>(tag: u8, payload: &[u8]) -> Result<T, SandboxError> {

@@ -15,15 +15,65 @@
 //! * **Deterministic**: every child starts from the parent's state at the
 //!   call, so the same closure gives the same result whatever ran before in
 //!   other children.
-//! * **Cheap** next to an episode of 10–200 ms: the fork of a small process
-//!   plus a pipe round trip costs tens to a few hundred microseconds (the
-//!   `ode_parity` benchmark prints the measured overhead per call).
+//! * **Cheap enough** for one evaluation: the fork of a small process plus
+//!   a pipe round trip costs tens to a few hundred microseconds (the
+//!   `ode_parity` benchmark prints the measured overhead per call). Next to
+//!   short episodes it is not: a robot that falls within 0.1–0.5 s takes
+//!   1.5–7.5 ms, and a search under such a reading spent more than half its
+//!   time on forks (the `search` benchmark prints the share). Hence
+//!   [`isolated_batch`].
 //!
-//! The alternative considered was a pool of re-`exec`'d worker processes
-//! fed candidates over pipes: no fork caveats and no page-table copy per
-//! call, but it needs a serialisable description of the whole evaluation
-//! (not just its result), a worker entry point in the binary, and restart
-//! logic after a crash. Fork keeps the closure interface and is fast enough.
+//! # One child, many evaluations
+//! [`isolated_batch`] forks one child for a slice of items; the child
+//! evaluates them in order and sends each result as a length-prefixed
+//! frame as soon as it has it, so when the child dies the parent knows
+//! which items finished. The item it died on is run again alone by
+//! [`isolated`] (so its error is exactly the one a child of its own gives,
+//! ODE's text included), and a fresh child takes the items after it. After
+//! a panic the child stops too; a timeout kills it. Each item's result is
+//! therefore that of its own [`isolated`] call, provided an item cannot see
+//! what the items before it did in the same process. For the biped (and
+//! any closure that keeps no state of its own between calls) that holds:
+//!
+//! * **ODE's process-global state.** The writable globals of this ODE
+//!   build, from the symbol table of Debian's `libode.a` 0.16.2 (`.data`
+//!   and `.bss`; the library has no thread-local storage), are: handler and
+//!   allocator pointers, init counters and the collider table (set once by
+//!   `dInitODE2`); the default threading implementation (used only by
+//!   worlds without their own; every `World` has its own); the trimesh,
+//!   OPCODE, user-geom-class and timer state (never used by the wrapper;
+//!   the step timers are compiled out); a world-check tag (only
+//!   `dWorldCheck`, never called); a one-entry cache of a freed geom
+//!   position record (`s_cachedPosR`), which ODE overwrites (zero position,
+//!   identity rotation) or marks for recomputation before any read; and
+//!   the random seed of `dRandInt`, drawn only by QuickStep with more than
+//!   8 iterations, which the biped refuses. The child saves that seed,
+//!   together with the wrapper's own process state (this thread's kept ODE
+//!   messages, the next world id), right after the fork and restores all
+//!   three before each item after the first
+//!   (`crate::ode::EvaluationState`), so even QuickStep with more
+//!   iterations starts every item from the seed of the fork.
+//! * **Per-evaluation ODE objects.** Every evaluation builds its own
+//!   `World` (bodies, space, contact group, stepping arena, threading
+//!   implementation) and frees it before the next one starts.
+//! * **The heap.** Allocations recycle memory freed by earlier items. A
+//!   child of its own already starts from a heap shaped by everything the
+//!   parent did before (other threads, earlier generations), and results
+//!   have been bit-identical across thread counts and runs, which they
+//!   would hardly be if anything read memory it had not written; and
+//!   `valgrind --tool=memcheck` over a search of in-process episodes
+//!   reported no use of uninitialised values (`docs/interpretations/ode.md`).
+//!
+//! The tests compare batches with one call per item: every kind of ending,
+//! the restored state, and biped outcomes (`tests/ode_sandbox_batch.rs`,
+//! `tests/ode_sandbox_batch_timeout.rs`, `tests/biped_batch.rs`).
+//!
+//! The alternative considered first was a pool of re-`exec`'d worker
+//! processes fed candidates over pipes: no fork caveats and no page-table
+//! copy per call, but it needs a serialisable description of the whole
+//! evaluation (not just its result), a worker entry point in the binary,
+//! and restart logic after a crash. A batch child inherits the candidates
+//! and the problem with the fork, so it keeps the closure interface.
 //!
 //! # POSIX caveats
 //! Only the forking thread exists in the child. Locks held by other threads
@@ -159,6 +209,52 @@ where
     match mode() {
         Mode::Fork => child::run_forked_batch(items, &f),
         Mode::InProcess => items.iter().map(|i| run_in_process(|| f(i))).collect(),
+    }
+}
+
+/// Persistent sandbox workers for one function of a parameter vector: the
+/// cheapest isolation for a search, which evaluates the same function on
+/// every generation.
+///
+/// [`Workers::run`] gives every vector the result of its own [`isolated`]
+/// call, as [`isolated_batch`] does, but the worker processes outlive the
+/// call: each is forked once, receives vectors (their bits) over a socket
+/// and sends one result back per vector. A worker that dies, panics or
+/// times out is replaced as in [`isolated_batch`] (the vector it died on
+/// runs again alone). Dropping `Workers` ends its workers.
+///
+/// **Every call on one `Workers` must pass the same function** (a worker
+/// keeps the function, and everything it refers to, as they were when it
+/// was forked): keep one `Workers` per immutable problem.
+#[derive(Default)]
+pub struct Workers {
+    pool: child::Pool,
+}
+
+impl Workers {
+    /// No workers yet; they are forked on first use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// `f` of every vector, in order, each as if by its own [`isolated`]
+    /// call. Calls from several threads at once use separate workers.
+    ///
+    /// ```
+    /// let w = nepso::sandbox::Workers::new();
+    /// let f = |x: &[f64]| x.iter().sum::<f64>();
+    /// let r = w.run(&[vec![0.1, 0.2], vec![1.0]], f);
+    /// assert_eq!(r, vec![Ok(0.1 + 0.2), Ok(1.0)]);
+    /// ```
+    pub fn run<T, F>(&self, xs: &[Vec<f64>], f: F) -> Vec<Result<T, SandboxError>>
+    where
+        T: Serialize + DeserializeOwned,
+        F: Fn(&[f64]) -> T,
+    {
+        match mode() {
+            Mode::Fork => self.pool.run(xs, &f),
+            Mode::InProcess => xs.iter().map(|x| run_in_process(|| f(x))).collect(),
+        }
     }
 }
 
