@@ -21,19 +21,22 @@
 //!   short episodes it is not: a robot that falls within 0.1–0.5 s takes
 //!   1.5–7.5 ms, and a search under such a reading spent more than half its
 //!   time on forks (the `search` benchmark prints the share). Hence
-//!   [`isolated_batch`].
+//!   [`isolated_batch`] and [`Workers`].
 //!
 //! # One child, many evaluations
-//! [`isolated_batch`] forks one child for a slice of items; the child
-//! evaluates them in order and sends each result as a length-prefixed
-//! frame as soon as it has it, so when the child dies the parent knows
-//! which items finished. The item it died on is run again alone by
-//! [`isolated`] (so its error is exactly the one a child of its own gives,
-//! ODE's text included), and a fresh child takes the items after it. After
-//! a panic the child stops too; a timeout kills it. Each item's result is
-//! therefore that of its own [`isolated`] call, provided an item cannot see
-//! what the items before it did in the same process. For the biped (and
-//! any closure that keeps no state of its own between calls) that holds:
+//! [`Workers`] (what the biped's searches use) keeps its children: each is
+//! forked once, receives parameter vectors (their bits) over a socket and
+//! sends a result per vector. [`isolated_batch`] forks one child for a
+//! slice of items. Either way the child evaluates its items in order and
+//! sends each result as a length-prefixed frame as soon as it has it, so
+//! when the child dies the parent knows which items finished. The item it
+//! died on is run again alone by [`isolated`] (so its error is exactly the
+//! one a child of its own gives, ODE's text included), and a fresh child
+//! takes the items after it. After a panic the child stops too; a timeout
+//! (counted per item) kills it. Each item's result is therefore that of its
+//! own [`isolated`] call, provided an item cannot see what the items before
+//! it did in the same process. For the biped (and any closure that keeps
+//! no state of its own between calls) that holds:
 //!
 //! * **ODE's process-global state.** The writable globals of this ODE
 //!   build, from the symbol table of Debian's `libode.a` 0.16.2 (`.data`
@@ -52,7 +55,9 @@
 //!   messages, the next world id), right after the fork and restores all
 //!   three before each item after the first
 //!   (`crate::ode::EvaluationState`), so even QuickStep with more
-//!   iterations starts every item from the seed of the fork.
+//!   iterations starts every item from the seed of the fork (for a
+//!   [`Workers`] child, the fork of that worker: a parent that changes the
+//!   seed later is not seen).
 //! * **Per-evaluation ODE objects.** Every evaluation builds its own
 //!   `World` (bodies, space, contact group, stepping arena, threading
 //!   implementation) and frees it before the next one starts.
@@ -72,8 +77,8 @@
 //! processes fed candidates over pipes: no fork caveats and no page-table
 //! copy per call, but it needs a serialisable description of the whole
 //! evaluation (not just its result), a worker entry point in the binary,
-//! and restart logic after a crash. A batch child inherits the candidates
-//! and the problem with the fork, so it keeps the closure interface.
+//! and restart logic after a crash. A forked worker inherits the problem
+//! with the fork, so it keeps the closure interface.
 //!
 //! # POSIX caveats
 //! Only the forking thread exists in the child. Locks held by other threads
@@ -91,7 +96,11 @@
 //! hook after the first call loses only the first of these.
 //! The child asks for `SIGKILL` when its parent *thread* dies
 //! (`PR_SET_PDEATHSIG`), so call [`isolated`] from a thread that outlives
-//! the call (any caller does, since the call blocks).
+//! the call (any caller does, since the call blocks). A [`Workers`] child
+//! dies with the thread that forked it (e.g. the end of a rayon pool); the
+//! next call notices (`waitpid`, or a send to it that fails with `EPIPE`
+//! instead of a `SIGPIPE`) and the vector it was given runs alone, so the
+//! result is the same, only slower.
 //!
 //! # Transport
 //! The result is sent as JSON (`serde_json` with `float_roundtrip`, so
