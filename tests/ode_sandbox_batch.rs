@@ -311,3 +311,16 @@ fn workers_from_threads() {
         }
     });
 }
+
+#[test]
+fn workers_with_large_vectors_and_results_do_not_deadlock() {
+    // Vectors larger than the bytes kept in flight, results larger than a
+    // pipe's buffer, and many small ones after them.
+    let mut xs: Vec<Vec<f64>> = (0..4).map(|k| vec![k as f64 + 0.5; 40_000]).collect();
+    xs.extend((0..200).map(|k| vec![k as f64]));
+    let back = Workers::new().run(&xs, |x: &[f64]| x.to_vec());
+    assert_eq!(back.len(), xs.len());
+    for (b, x) in back.into_iter().zip(&xs) {
+        assert_eq!(&b.unwrap(), x);
+    }
+}

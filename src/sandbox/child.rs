@@ -454,6 +454,11 @@ impl Worker {
     }
 }
 
+/// The most bytes of parameter vectors in flight to one worker (beyond a
+/// first vector, which is always sent): far below a Unix socket's send
+/// buffer (about 200 kB), so sends do not block.
+const IN_FLIGHT_BYTES: usize = 32 * 1024;
+
 /// The idle workers of a [`super::Workers`].
 #[derive(Default)]
 pub(super) struct Pool {
@@ -469,17 +474,44 @@ impl Pool {
     {
         let mut out = Vec::with_capacity(items.len());
         let mut worker: Option<Worker> = None;
-        for x in items {
+        // Items sent to the current worker: out.len()..sent. Several are in
+        // flight at once, so that the worker goes from one to the next
+        // without waiting for the parent (on a loaded machine each wait is
+        // a scheduling delay); their bytes stay far below the socket's
+        // buffer, so a send never blocks while the worker is blocked
+        // writing a result the parent has not read yet.
+        let mut sent = 0;
+        let mut sending = true;
+        while out.len() < items.len() {
+            let k = out.len();
             if worker.is_none() {
                 worker = self.take().or_else(|| spawn_worker(f).ok());
+                sent = k;
+                sending = true;
             }
             let Some(w) = worker.as_mut() else {
                 // No worker could be started: as one call would.
-                out.push(run_forked(|| f(x)));
+                out.push(run_forked(|| f(&items[k])));
                 continue;
             };
-            let reply = if w.send(x) { w.frames.next() } else { Ok(None) };
-            match reply {
+            let bytes = |x: &Vec<f64>| 4 + 8 * x.len();
+            let mut in_flight: usize = items[k..sent].iter().map(bytes).sum();
+            while sending
+                && sent < items.len()
+                && (sent == k || in_flight + bytes(&items[sent]) <= IN_FLIGHT_BYTES)
+            {
+                if !w.send(&items[sent]) {
+                    // Dead (or unusable): make sure it is gone; its frames
+                    // already written are still read below, then EOF.
+                    // SAFETY: our child, not yet reaped.
+                    unsafe { libc::kill(w.child.pid, libc::SIGKILL) };
+                    sending = false;
+                    break;
+                }
+                in_flight += bytes(&items[sent]);
+                sent += 1;
+            }
+            match w.frames.next() {
                 Ok(Some((tag, payload))) => {
                     out.push(decode_frame(tag, &payload));
                     if tag != TAG_VALUE {
@@ -495,14 +527,15 @@ impl Pool {
                     }
                     out.push(Err(timed_out(ms)));
                 }
-                // The worker died on this candidate (or before it: e.g.
-                // killed with the thread that forked it): this candidate
-                // again, alone in a fresh child, for exactly its error.
+                // The worker died on item k (or before it: e.g. killed with
+                // the thread that forked it): item k again, alone in a
+                // fresh child, for exactly its error; a new worker then
+                // gets the rest.
                 Ok(None) | Err(ReadError::Io(_)) => {
                     if let Some(w) = worker.take() {
                         w.retire();
                     }
-                    out.push(run_forked(|| f(x)));
+                    out.push(run_forked(|| f(&items[k])));
                 }
             }
         }
