@@ -62,6 +62,9 @@ pub struct BipedProblem {
     /// The robust objective's common random numbers: one multiplier vector
     /// per episode (empty when `robust.episodes = 0`).
     crn: Vec<Vec<f64>>,
+    /// The sandbox workers of [`Self::outcomes`]: forked on first use, they
+    /// keep a copy of this (immutable) problem.
+    workers: crate::sandbox::Workers,
 }
 
 impl BipedProblem {
@@ -84,6 +87,7 @@ impl BipedProblem {
             space,
             bounds,
             crn,
+            workers: crate::sandbox::Workers::new(),
         })
     }
 
@@ -210,7 +214,13 @@ impl BipedProblem {
         if !self.config.isolate {
             return f();
         }
-        match crate::sandbox::isolated(f) {
+        self.settle(crate::sandbox::isolated(f))
+    }
+
+    /// The outcome of an isolated evaluation: a sandbox failure becomes the
+    /// failure fitness with a `failed:<reason>` tag.
+    fn settle(&self, r: Result<Outcome, SandboxError>) -> Outcome {
+        match r {
             Ok(o) => o,
             Err(e) => Outcome {
                 value: self.config.fitness.failure_fitness,
@@ -225,6 +235,44 @@ impl BipedProblem {
                 error: Some(e.to_string()),
             },
         }
+    }
+
+    /// [`Self::outcome`] of every position, in order, and equal to it
+    /// position by position. With isolation on, the positions go to
+    /// persistent sandbox workers ([`crate::sandbox::Workers`], forked once
+    /// per problem and worker thread) instead of a child process each: a
+    /// fork costs more than a short episode. The batch is split into chunks
+    /// (about two per worker thread, so that threads still balance episodes
+    /// of very different lengths) that run in parallel.
+    pub fn outcomes(&self, xs: &[Vec<f64>]) -> Vec<Outcome> {
+        let in_process = |x: &[f64]| {
+            if self.crn.is_empty() {
+                self.outcome_in_process(x, None)
+            } else {
+                self.robust_outcome_in_process(x)
+            }
+        };
+        if !self.config.isolate {
+            // rayon's indexed collect keeps input order; each evaluation
+            // builds its own world, so results do not depend on the thread
+            // count.
+            return xs.par_iter().map(|x| in_process(x)).collect();
+        }
+        let chunk = xs
+            .len()
+            .div_ceil(2 * rayon::current_num_threads().max(1))
+            .max(1);
+        let chunks: Vec<Vec<Outcome>> = xs
+            .par_chunks(chunk)
+            .map(|c| {
+                self.workers
+                    .run(c, in_process)
+                    .into_iter()
+                    .map(|r| self.settle(r))
+                    .collect()
+            })
+            .collect();
+        chunks.into_iter().flatten().collect()
     }
 
     /// Evaluate `params` once more, write its trajectory CSV and gait picture
@@ -264,8 +312,12 @@ impl Problem for BipedProblem {
         }
     }
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
-        // rayon's indexed collect keeps input order; each evaluation builds
-        // its own world, so results do not depend on the thread count.
-        xs.par_iter().map(|x| self.evaluate(x)).collect()
+        self.outcomes(xs)
+            .into_iter()
+            .map(|o| Evaluation {
+                value: o.value,
+                tag: Some(o.tag),
+            })
+            .collect()
     }
 }
