@@ -183,49 +183,12 @@ impl Update {
         assert!(v.len() == n && a.len() == n && b.len() == n);
         let w = self.inertia;
         match (self.draw, self.factors) {
-            // The draws of a chunk of components first (in the same order,
-            // s1 then s2 per component), then the arithmetic over the chunk
-            // as a loop without calls, which the compiler vectorises.
             (RandomDraw::PerDimension, Factors::Uniform { c1, c2 }) => {
-                for d0 in (0..n).step_by(CHUNK) {
-                    let m = (n - d0).min(CHUNK);
-                    let (mut u1, mut u2) = ([0.0; CHUNK], [0.0; CHUNK]);
-                    for (p, q) in u1.iter_mut().zip(u2.iter_mut()).take(m) {
-                        *p = rng.uniform01();
-                        *q = rng.uniform01();
-                    }
-                    let (v, x, a, b) = (
-                        &mut v[d0..d0 + m],
-                        &x[d0..d0 + m],
-                        &a[d0..d0 + m],
-                        &b[d0..d0 + m],
-                    );
-                    for j in 0..m {
-                        let s1 = c1 * u1[j];
-                        let s2 = c2 * u2[j];
-                        v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
-                    }
-                }
+                chunked_move(w, (c1, c2), v, x, a, b, rng, D::uniform01);
             }
+            // |N(0,1)| factors used as they are: a scale of 1.0 is exact.
             (RandomDraw::PerDimension, Factors::AbsNormal) => {
-                for d0 in (0..n).step_by(CHUNK) {
-                    let m = (n - d0).min(CHUNK);
-                    let (mut z1, mut z2) = ([0.0; CHUNK], [0.0; CHUNK]);
-                    for (p, q) in z1.iter_mut().zip(z2.iter_mut()).take(m) {
-                        *p = rng.abs_normal();
-                        *q = rng.abs_normal();
-                    }
-                    let (v, x, a, b) = (
-                        &mut v[d0..d0 + m],
-                        &x[d0..d0 + m],
-                        &a[d0..d0 + m],
-                        &b[d0..d0 + m],
-                    );
-                    for j in 0..m {
-                        let (s1, s2) = (z1[j], z2[j]);
-                        v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
-                    }
-                }
+                chunked_move(w, (1.0, 1.0), v, x, a, b, rng, D::abs_normal);
             }
             (RandomDraw::PerParticle, _) => {
                 let (s1, s2) = self.pair(rng);
@@ -233,6 +196,44 @@ impl Update {
                     v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
                 }
             }
+        }
+    }
+}
+
+/// The per-dimension velocity update over chunks of components: the draws
+/// of a chunk first (s1 then s2 per component, the stream's order), then
+/// the arithmetic over the chunk as a loop without calls, which the
+/// compiler vectorises.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn chunked_move<D: Draws>(
+    w: f64,
+    (c1, c2): (f64, f64),
+    v: &mut [f64],
+    x: &[f64],
+    a: &[f64],
+    b: &[f64],
+    rng: &mut D,
+    mut draw: impl FnMut(&mut D) -> f64,
+) {
+    let n = x.len();
+    for d0 in (0..n).step_by(CHUNK) {
+        let m = (n - d0).min(CHUNK);
+        let (mut u1, mut u2) = ([0.0; CHUNK], [0.0; CHUNK]);
+        for (p, q) in u1.iter_mut().zip(u2.iter_mut()).take(m) {
+            *p = draw(rng);
+            *q = draw(rng);
+        }
+        let (v, x, a, b) = (
+            &mut v[d0..d0 + m],
+            &x[d0..d0 + m],
+            &a[d0..d0 + m],
+            &b[d0..d0 + m],
+        );
+        for j in 0..m {
+            let s1 = c1 * u1[j];
+            let s2 = c2 * u2[j];
+            v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
         }
     }
 }
