@@ -108,6 +108,16 @@ pub struct SimConfig {
     /// Which point must stay above `y_stable` (see [`FallCriterion`]).
     #[serde(skip_serializing_if = "is_default")]
     pub fall: FallCriterion,
+    /// The joint-error guard (m): an episode whose largest joint error
+    /// ([`crate::biped::model::Robot::joint_separation`]) exceeds it after
+    /// a step fails as `failed:separated`, with the failure fitness. 0
+    /// (the default) means no check, as before the guard existed, so
+    /// existing scenarios and their records are unchanged. At dt = 1 ms the
+    /// joints hold; at dt = 5–10 ms the links of good-looking gaits come
+    /// apart by decimetres to metres (docs/study-cpg.md), and a limit such
+    /// as 0.01 turns those into failures instead of inflated fitness.
+    #[serde(skip_serializing_if = "is_default")]
+    pub joint_separation_limit: f64,
 }
 
 impl SimConfig {
@@ -142,6 +152,7 @@ impl Default for SimConfig {
             t_pre: 10.0,
             y_stable: 0.27,
             fall: FallCriterion::Torso,
+            joint_separation_limit: 0.0,
         }
     }
 }
@@ -256,6 +267,7 @@ impl BipedConfig {
             ("sim.mu", s.mu),
             ("sim.cfm", s.cfm),
             ("sim.soft_cfm", s.soft_cfm),
+            ("sim.joint_separation_limit", s.joint_separation_limit),
             ("cpg.constants.beta", self.cpg.constants.beta),
             ("cpg.constants.omega", self.cpg.constants.omega),
             ("cpg.h_c_scale", self.cpg.h_c_scale),

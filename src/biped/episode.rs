@@ -32,6 +32,18 @@ pub enum EpisodeError {
     /// The CPG produced a non-finite target.
     #[error("CPG target not finite at t = {0} s")]
     CpgNotFinite(f64),
+    /// A joint came apart by more than `sim.joint_separation_limit`.
+    #[error(
+        "joints came apart at t = {time} s: joint error {separation} m above the limit {limit} m"
+    )]
+    Separated {
+        /// Simulated time of the step.
+        time: f64,
+        /// The largest joint error after it (m).
+        separation: f64,
+        /// `sim.joint_separation_limit` (m).
+        limit: f64,
+    },
 }
 
 impl EpisodeError {
@@ -41,6 +53,7 @@ impl EpisodeError {
             EpisodeError::Rejected(_) => "failed:rejected",
             EpisodeError::Diverged { .. } => "failed:diverged",
             EpisodeError::CpgNotFinite(_) => "failed:cpg",
+            EpisodeError::Separated { .. } => "failed:separated",
         }
     }
 }
@@ -147,6 +160,17 @@ pub fn run_episode_logged(
             time,
             reason: e.to_string(),
         })?;
+        let limit = cfg.sim.joint_separation_limit;
+        if limit > 0.0 {
+            let separation = robot.joint_separation();
+            if separation > limit {
+                return Err(EpisodeError::Separated {
+                    time,
+                    separation,
+                    limit,
+                });
+            }
+        }
         net.step(dt);
         let torso = pos(&robot, body::WAIST);
         let lf = pos(&robot, body::L_FOOT);

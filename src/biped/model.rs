@@ -594,4 +594,24 @@ impl Robot {
             JointRef::Universal(h) => self.world.universal_anchor(h),
         }
     }
+
+    /// The largest joint error (m): over all joints, the distance between
+    /// the anchor as seen from the first body and as seen from the second.
+    /// A few micrometres while the joints hold; centimetres to metres when
+    /// a coarse step lets the links come apart (docs/study-cpg.md).
+    pub fn joint_separation(&self) -> f64 {
+        self.joints
+            .iter()
+            .map(|&j| {
+                let (a, b) = match j {
+                    JointRef::Hinge(h) => (self.world.hinge_anchor(h), self.world.hinge_anchor2(h)),
+                    JointRef::Universal(h) => (
+                        self.world.universal_anchor(h),
+                        self.world.universal_anchor2(h),
+                    ),
+                };
+                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max)
+    }
 }

@@ -262,6 +262,16 @@ impl World {
         [a[0], a[1], a[2]]
     }
 
+    /// Hinge anchor in world coordinates as seen from body 2. It equals
+    /// [`World::hinge_anchor`] while the joint holds; the gap between the
+    /// two is the joint's error.
+    pub fn hinge_anchor2(&self, h: HingeHandle) -> [f64; 3] {
+        let mut a = [0.0; 4];
+        // SAFETY: live hinge joint; `a` is a writable dVector3.
+        unsafe { sys::dJointGetHingeAnchor2(self.joint_ptr(h.0), a.as_mut_ptr()) };
+        [a[0], a[1], a[2]]
+    }
+
     /// Hinge axis in world coordinates.
     pub fn hinge_axis(&self, h: HingeHandle) -> [f64; 3] {
         let mut a = [0.0; 4];
@@ -374,6 +384,15 @@ impl World {
         let mut a = [0.0; 4];
         // SAFETY: live universal joint; `a` is a writable dVector3.
         unsafe { sys::dJointGetUniversalAnchor(self.joint_ptr(h.0), a.as_mut_ptr()) };
+        [a[0], a[1], a[2]]
+    }
+
+    /// Universal anchor in world coordinates as seen from body 2 (equal to
+    /// [`World::universal_anchor`] while the joint holds).
+    pub fn universal_anchor2(&self, h: UniversalHandle) -> [f64; 3] {
+        let mut a = [0.0; 4];
+        // SAFETY: live universal joint; `a` is a writable dVector3.
+        unsafe { sys::dJointGetUniversalAnchor2(self.joint_ptr(h.0), a.as_mut_ptr()) };
         [a[0], a[1], a[2]]
     }
 
