@@ -39,3 +39,13 @@ fn table_12_stands_still() {
     let m = o.measurements.unwrap();
     assert!(m.torso_x.abs() < 0.01, "{m:?}");
 }
+
+#[test]
+fn table_12_stands_still_on_the_paper_fit_robot() {
+    // The paper-fit robot (model.inertia_radius = 0.005) does not make
+    // Table 12 walk either (results/paper-fit/table12-replay/).
+    let o = run("table12-paper-fit-robot.toml");
+    assert_eq!(o.tag, "eq28");
+    let m = o.measurements.unwrap();
+    assert!(m.stayed_up && m.torso_x.abs() < 0.01, "{m:?}");
+}

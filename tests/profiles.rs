@@ -33,7 +33,7 @@ fn header(text: &str, key: &str) -> String {
         .to_string()
 }
 
-fn check_folder(dir: &Path) {
+fn check_folder(dir: &Path, profiles: usize) {
     let mut n = 0;
     for e in std::fs::read_dir(dir).unwrap() {
         let path = e.unwrap().path();
@@ -79,18 +79,20 @@ fn check_folder(dir: &Path) {
             );
         }
     }
-    assert_eq!(n, 4, "{}: four table profiles", dir.display());
+    assert_eq!(n, profiles, "{}: profiles", dir.display());
 }
 
 #[test]
 fn profiles_are_the_readings_they_name() {
-    for d in [
-        "scenarios/literal",
-        "scenarios/paper-fit",
-        "scenarios/quick/literal",
-        "scenarios/quick/paper-fit",
+    // Four table profiles each; the full paper-fit folder also holds the
+    // paper-fit robot's Table 10 search (issue 14).
+    for (d, n) in [
+        ("scenarios/literal", 4),
+        ("scenarios/paper-fit", 5),
+        ("scenarios/quick/literal", 4),
+        ("scenarios/quick/paper-fit", 4),
     ] {
-        check_folder(&root().join(d));
+        check_folder(&root().join(d), n);
     }
 }
 

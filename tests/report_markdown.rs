@@ -127,3 +127,40 @@ fn malformed_summary_is_a_clear_error() {
         "{e}"
     );
 }
+
+#[test]
+fn a_robot_reading_is_labelled_and_the_papers_sim_values_are_not() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("robot");
+    let scenario = r#"
+[experiment]
+name = "paper-fit/tiny-biped"
+seed = 1
+runs = 3
+
+[problem]
+kind = "biped"
+
+[biped.model]
+inertia_radius = 0.005
+
+[biped.sim]
+t_pre = 10.0
+y_stable = 0.27
+joint_separation_limit = 0.01
+"#;
+    write_folder(&dir, SUMMARY, Some(scenario));
+    let f = load_folder(&dir).unwrap();
+    let labels: Vec<String> = f
+        .interpretation
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    assert_eq!(
+        labels,
+        [
+            "biped.model.inertia_radius=0.005",
+            "biped.sim.joint_separation_limit=0.01"
+        ]
+    );
+}

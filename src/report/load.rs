@@ -232,6 +232,22 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
                 }
             }
         }
+        // Every field of the robot, control and CPG tables is a reading
+        // (the Table 10 scenarios set none of them), and so is every
+        // simulation field but the paper's T_pre and y_stable: the paper-fit
+        // robot is `biped.model.inertia_radius=0.005`, not "defaults".
+        for table in ["model", "control", "cpg", "sim"] {
+            let Some(toml::Value::Table(t)) = biped.and_then(|b| b.get(table)) else {
+                continue;
+            };
+            for (k, x) in t {
+                if table == "sim" && (k == "t_pre" || k == "y_stable") {
+                    continue;
+                }
+                out.interpretation
+                    .push((format!("biped.{table}.{k}"), render_value(x)));
+            }
+        }
     }
     Ok(out)
 }
