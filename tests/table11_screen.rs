@@ -275,3 +275,32 @@ fn confirmation_block_is_disjoint_from_the_screen() {
         }
     }
 }
+
+/// A sweep of one reading gives each slice the spare threads; the folder's
+/// CSVs are the same as with one thread.
+#[test]
+fn a_one_reading_sweep_uses_the_spare_threads_with_the_same_csvs() {
+    let one = TINY.replace("runs = 2\n", "runs = 2\ninclude_base = false\n");
+    assert_ne!(one, TINY);
+    let mut files = Vec::new();
+    for threads in [1, 3] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("one.toml");
+        std::fs::write(&path, &one).unwrap();
+        let sw = Sweep::load(&path).unwrap();
+        let readings = folder_readings(&sw, &dir.path().join("out"), None).unwrap();
+        assert_eq!(readings.len(), 1);
+        let outcome = run_folders(
+            &readings,
+            &FolderOptions {
+                threads: Some(threads),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!((outcome.finished, outcome.total), (2, 2));
+        let read = |f: &str| std::fs::read_to_string(readings[0].dir.join(f)).unwrap();
+        files.push((read("curves.csv"), read("best-params.csv")));
+    }
+    assert_eq!(files[0], files[1]);
+}

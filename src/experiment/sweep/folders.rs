@@ -12,8 +12,12 @@
 //!
 //! Work is handed out in *rounds*: run 0 of every reading, then run 1, ...,
 //! so a screen stopped half-way has the same seeds for every reading.
-//! Worker threads take the next (round, reading) slice in that order; each
-//! slice runs on one thread, and slices of one reading never run at once.
+//! Worker threads take the next (round, reading) slice in that order.
+//! Slices of one reading never run at once (they write the same folder).
+//! So when fewer readings are pending than there are threads, each slice
+//! gets the spare threads for its (method, run) jobs and evaluations (the
+//! CSVs do not depend on the thread count): a one-reading sweep is not
+//! left on one core.
 
 use super::expand::{ReadingSpec, Sweep};
 use crate::experiment::runner::{self, stop_requested, RunOptions, RunOutcome};
@@ -369,10 +373,17 @@ pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<F
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .clamp(1, pending.len().max(1));
+    let pending_readings = {
+        let mut r: Vec<usize> = pending.iter().map(|&(_, i)| i).collect();
+        r.sort_unstable();
+        r.dedup();
+        r.len()
+    };
+    let slice_threads = (threads / pending_readings.max(1)).max(1);
     if opts.progress {
         eprintln!(
             "sweep: {} readings, {total} (round, reading) slices, {already} already finished, \
-             {} to run on {threads} thread(s)",
+             {} to run on {threads} thread(s), {slice_threads} per slice",
             readings.len(),
             pending.len()
         );
@@ -399,7 +410,7 @@ pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<F
                 let t = Instant::now();
                 let opts_run = RunOptions {
                     out: r.dir.clone(),
-                    threads: Some(1),
+                    threads: Some(slice_threads),
                     resume: true,
                     force: false,
                     selection: Selection::Runs {
