@@ -4,6 +4,7 @@
 //! does not depend on the number of threads, and the confirmation's seed
 //! block shares no seed with the screen's.
 
+use nepso::experiment::sweep::folders::FolderReading;
 use nepso::experiment::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};
 use nepso::experiment::{self, RunOptions};
 use std::collections::HashSet;
@@ -91,12 +92,18 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn screen(dir: &Path, threads: usize) -> (Sweep, Vec<table11::ReadingScore>, String) {
+/// Write `text` as a sweep file in `dir`, run its folder sweep into
+/// `dir/out` on `threads` threads, and check that every slice finished.
+fn run_sweep_text(
+    dir: &Path,
+    text: &str,
+    threads: usize,
+    slices: usize,
+) -> (Sweep, Vec<FolderReading>) {
     let path = dir.join("tiny.toml");
-    std::fs::write(&path, TINY).unwrap();
+    std::fs::write(&path, text).unwrap();
     let sw = Sweep::load(&path).unwrap();
-    let out = dir.join("out");
-    let readings = folder_readings(&sw, &out, None).unwrap();
+    let readings = folder_readings(&sw, &dir.join("out"), None).unwrap();
     let outcome = run_folders(
         &readings,
         &FolderOptions {
@@ -105,8 +112,13 @@ fn screen(dir: &Path, threads: usize) -> (Sweep, Vec<table11::ReadingScore>, Str
         },
     )
     .unwrap();
-    assert_eq!((outcome.finished, outcome.total), (4, 4));
+    assert_eq!((outcome.finished, outcome.total), (slices, slices));
     assert!(!outcome.interrupted);
+    (sw, readings)
+}
+
+fn screen(dir: &Path, threads: usize) -> (Sweep, Vec<table11::ReadingScore>, String) {
+    let (sw, readings) = run_sweep_text(dir, TINY, threads, 4);
     let scores: Vec<_> = readings
         .iter()
         .map(|r| table11::score_reading(r, true).unwrap().unwrap())
@@ -285,20 +297,8 @@ fn a_one_reading_sweep_uses_the_spare_threads_with_the_same_csvs() {
     let mut files = Vec::new();
     for threads in [1, 3] {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("one.toml");
-        std::fs::write(&path, &one).unwrap();
-        let sw = Sweep::load(&path).unwrap();
-        let readings = folder_readings(&sw, &dir.path().join("out"), None).unwrap();
+        let (_, readings) = run_sweep_text(dir.path(), &one, threads, 2);
         assert_eq!(readings.len(), 1);
-        let outcome = run_folders(
-            &readings,
-            &FolderOptions {
-                threads: Some(threads),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        assert_eq!((outcome.finished, outcome.total), (2, 2));
         let read = |f: &str| std::fs::read_to_string(readings[0].dir.join(f)).unwrap();
         files.push((read("curves.csv"), read("best-params.csv")));
     }

@@ -128,6 +128,7 @@ pub fn run_episode_logged(
         let (a, _) = robot.dof_state();
         t.push(TrajectoryRow::capture(&robot, 0.0, a, net.targets(), 0));
     }
+    let limit = cfg.sim.joint_separation_limit;
     for k in 0..steps {
         let mut targets = net.targets();
         if ramp > 0.0 {
@@ -160,7 +161,6 @@ pub fn run_episode_logged(
             time,
             reason: e.to_string(),
         })?;
-        let limit = cfg.sim.joint_separation_limit;
         if limit > 0.0 {
             let separation = robot.joint_separation();
             if separation > limit {
