@@ -16,7 +16,7 @@
 //! `s2` for each component; per particle `s1` then `s2` once.
 
 use super::options::RandomDraw;
-use crate::seed::SearchRng;
+use crate::seed::{SearchRng, WideStream};
 use rand::Rng;
 use rand_distr::StandardNormal;
 
@@ -26,6 +26,15 @@ pub trait Draws {
     fn uniform01(&mut self) -> f64;
     /// |N(0, 1)|.
     fn abs_normal(&mut self) -> f64;
+    /// `u1[j] = uniform01()` then `u2[j] = uniform01()` for each `j` in
+    /// turn (a source may fill them faster, with the same values).
+    #[inline(always)]
+    fn uniform01_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+            *p = self.uniform01();
+            *q = self.uniform01();
+        }
+    }
 }
 
 impl Draws for SearchRng {
@@ -37,6 +46,24 @@ impl Draws for SearchRng {
     fn abs_normal(&mut self) -> f64 {
         let z: f64 = self.sample(StandardNormal);
         z.abs()
+    }
+}
+
+/// The generator's own words (see [`WideStream`]), so the same draws; the
+/// uniform pairs come from its buffer in one vectorised loop.
+impl Draws for WideStream<'_> {
+    #[inline]
+    fn uniform01(&mut self) -> f64 {
+        self.random::<f64>()
+    }
+    #[inline]
+    fn abs_normal(&mut self) -> f64 {
+        let z: f64 = self.sample(StandardNormal);
+        z.abs()
+    }
+    #[inline(always)]
+    fn uniform01_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        self.unit_f64_pairs(u1, u2);
     }
 }
 
@@ -132,22 +159,6 @@ impl Update {
         Self::gaussian(draw)
     }
 
-    #[inline]
-    fn pair<D: Draws>(&self, rng: &mut D) -> (f64, f64) {
-        match self.factors {
-            Factors::Uniform { c1, c2 } => {
-                let s1 = c1 * rng.uniform01();
-                let s2 = c2 * rng.uniform01();
-                (s1, s2)
-            }
-            Factors::AbsNormal => {
-                let s1 = rng.abs_normal();
-                let s2 = rng.abs_normal();
-                (s1, s2)
-            }
-        }
-    }
-
     /// Add a third term `s3 (c - x)` with a factor drawn like the others
     /// (per dimension or once): `nepso_rule = "eq17_plus_ebest"` adds
     /// `|randn| (e_best - X)` to eq. (17) this way. Drawn after [`Update::apply`].
@@ -181,59 +192,85 @@ impl Update {
     pub fn apply<D: Draws>(&self, v: &mut [f64], x: &[f64], a: &[f64], b: &[f64], rng: &mut D) {
         let n = x.len();
         assert!(v.len() == n && a.len() == n && b.len() == n);
-        let w = self.inertia;
-        match (self.draw, self.factors) {
-            (RandomDraw::PerDimension, Factors::Uniform { c1, c2 }) => {
-                chunked_move(w, (c1, c2), v, x, a, b, rng, D::uniform01);
+        match self.draw {
+            RandomDraw::PerDimension => {
+                // The draws of a chunk first, then the arithmetic over it
+                // as a loop without calls, which the compiler vectorises.
+                for d0 in (0..n).step_by(CHUNK) {
+                    let m = (n - d0).min(CHUNK);
+                    let (mut u1, mut u2) = ([0.0; CHUNK], [0.0; CHUNK]);
+                    self.draw_factors(rng, &mut u1[..m], &mut u2[..m]);
+                    let r = d0..d0 + m;
+                    self.apply_drawn(
+                        &mut v[r.clone()],
+                        &x[r.clone()],
+                        &a[r.clone()],
+                        &b[r],
+                        &u1[..m],
+                        &u2[..m],
+                    );
+                }
             }
-            // |N(0,1)| factors used as they are: a scale of 1.0 is exact.
-            (RandomDraw::PerDimension, Factors::AbsNormal) => {
-                chunked_move(w, (1.0, 1.0), v, x, a, b, rng, D::abs_normal);
+            RandomDraw::PerParticle => {
+                let (mut u1, mut u2) = ([0.0], [0.0]);
+                self.draw_factors(rng, &mut u1, &mut u2);
+                self.apply_drawn(v, x, a, b, &u1, &u2);
             }
-            (RandomDraw::PerParticle, _) => {
-                let (s1, s2) = self.pair(rng);
-                for d in 0..n {
-                    v[d] = w * v[d] + s1 * (a[d] - x[d]) + s2 * (b[d] - x[d]);
+        }
+    }
+
+    /// The raw draws behind the factors, in the stream's order: `u1[j]`
+    /// then `u2[j]` for each `j`, uniform in [0, 1) or `|N(0, 1)|`.
+    #[inline(always)]
+    pub fn draw_factors<D: Draws>(&self, rng: &mut D, u1: &mut [f64], u2: &mut [f64]) {
+        match self.factors {
+            Factors::Uniform { .. } => rng.uniform01_pairs(u1, u2),
+            Factors::AbsNormal => {
+                for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+                    *p = rng.abs_normal();
+                    *q = rng.abs_normal();
                 }
             }
         }
     }
-}
 
-/// The per-dimension velocity update over chunks of components: the draws
-/// of a chunk first (s1 then s2 per component, the stream's order), then
-/// the arithmetic over the chunk as a loop without calls, which the
-/// compiler vectorises.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn chunked_move<D: Draws>(
-    w: f64,
-    (c1, c2): (f64, f64),
-    v: &mut [f64],
-    x: &[f64],
-    a: &[f64],
-    b: &[f64],
-    rng: &mut D,
-    mut draw: impl FnMut(&mut D) -> f64,
-) {
-    let n = x.len();
-    for d0 in (0..n).step_by(CHUNK) {
-        let m = (n - d0).min(CHUNK);
-        let (mut u1, mut u2) = ([0.0; CHUNK], [0.0; CHUNK]);
-        for (p, q) in u1.iter_mut().zip(u2.iter_mut()).take(m) {
-            *p = draw(rng);
-            *q = draw(rng);
-        }
-        let (v, x, a, b) = (
-            &mut v[d0..d0 + m],
-            &x[d0..d0 + m],
-            &a[d0..d0 + m],
-            &b[d0..d0 + m],
-        );
-        for j in 0..m {
-            let s1 = c1 * u1[j];
-            let s2 = c2 * u2[j];
-            v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+    /// The new velocity from draws made beforehand ([`Update::draw_factors`]):
+    /// one pair per component (`u1`, `u2` as long as `x`) or one for the
+    /// particle (length 1). `s1 = c1 u1`, `s2 = c2 u2` (|N(0,1)| factors
+    /// are used as they are: a scale of 1.0 is exact), then
+    /// `v' = inertia v + s1 (a - x) + s2 (b - x)`, evaluated left to right.
+    #[inline(always)]
+    pub fn apply_drawn(
+        &self,
+        v: &mut [f64],
+        x: &[f64],
+        a: &[f64],
+        b: &[f64],
+        u1: &[f64],
+        u2: &[f64],
+    ) {
+        let n = x.len();
+        let (v, a, b) = (&mut v[..n], &a[..n], &b[..n]);
+        let w = self.inertia;
+        let (c1, c2) = match self.factors {
+            Factors::Uniform { c1, c2 } => (c1, c2),
+            Factors::AbsNormal => (1.0, 1.0),
+        };
+        match self.draw {
+            RandomDraw::PerDimension => {
+                let (u1, u2) = (&u1[..n], &u2[..n]);
+                for j in 0..n {
+                    let s1 = c1 * u1[j];
+                    let s2 = c2 * u2[j];
+                    v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+                }
+            }
+            RandomDraw::PerParticle => {
+                let (s1, s2) = (c1 * u1[0], c2 * u2[0]);
+                for j in 0..n {
+                    v[j] = w * v[j] + s1 * (a[j] - x[j]) + s2 * (b[j] - x[j]);
+                }
+            }
         }
     }
 }

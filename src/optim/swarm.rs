@@ -5,13 +5,13 @@
 
 use super::nepso::{KernelBuffers, Repository};
 use super::options::{
-    BoundHandling, EBest, InitialVelocity, NepsoRule, SwarmOptions, Topology, UpdateOrder,
-    VelocityClamp, WhenFull,
+    BoundHandling, EBest, InitialVelocity, NepsoRule, RandomDraw, SwarmOptions, Topology,
+    UpdateOrder, VelocityClamp, WhenFull,
 };
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::{Draws, Update};
 use super::solver::{BestSoFar, InnerState, Progress, Solver, SolverState};
-use crate::seed::SearchRng;
+use crate::seed::{SearchRng, WideStream};
 use serde::{Deserialize, Serialize};
 
 /// The velocity rule of a swarm method.
@@ -73,6 +73,9 @@ pub struct Scratch {
     pub(crate) ebest: Vec<f64>,
     /// Per-dimension velocity limit `fraction * width` (empty: no clamp).
     pub(crate) vmax: Vec<f64>,
+    /// A step's raw factor draws, drawn before any particle moves.
+    pub(crate) u1: Vec<f64>,
+    pub(crate) u2: Vec<f64>,
 }
 
 impl PartialEq for Scratch {
@@ -432,6 +435,19 @@ impl SwarmSolver {
         nepso_k
     }
 
+    /// Whether the only draws of a synchronous step are the rule's two
+    /// factors per component (or per particle), particle after particle,
+    /// after at most one e_best: then they can all be drawn first. Not so
+    /// with `bounds = "random"` (a draw per wall hit), an e_best per
+    /// particle, or `eq17_plus_ebest` (a third factor per particle).
+    fn factors_are_the_only_draws(&self) -> bool {
+        let o = &self.options;
+        let nepso = matches!(self.rule, Rule::Nepso { .. });
+        o.bounds != BoundHandling::Random
+            && !(nepso
+                && (o.e_best == EBest::PerParticle || o.nepso_rule == NepsoRule::Eq17PlusEbest))
+    }
+
     /// The update of the rule (`eq18`: NEPSO's eq. (18) is in force).
     fn update(&self, eq18: bool) -> Update {
         let o = &self.options;
@@ -479,9 +495,12 @@ impl SwarmSolver {
     /// Move particle `i`: its new velocity from its attractors, the clamp,
     /// the move and the bounds. `ebest` is used when `ebest_valid` and
     /// eq. (18) is in force. `vmax` is the per-dimension velocity limit
-    /// (empty: none). The attractors are read in place (no copy), and the
+    /// (empty: none). `drawn` holds this particle's factor draws when the
+    /// step drew them beforehand (else they are drawn here). The attractors are read in place (no copy), and the
     /// rule's and the bound handling's choices are made once per particle,
     /// outside the loops over dimensions.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn move_particle<D: Draws>(
         &self,
         s: &mut SwarmState,
@@ -489,6 +508,7 @@ impl SwarmSolver {
         eq18_active: bool,
         ebest: Option<&[f64]>,
         vmax: &[f64],
+        drawn: Option<(&[f64], &[f64])>,
         rng: &mut D,
     ) {
         let dim = s.dim;
@@ -527,7 +547,10 @@ impl SwarmSolver {
         };
         let v = &mut velocities[i * dim..(i + 1) * dim];
         let x = &mut positions[i * dim..(i + 1) * dim];
-        update.apply(v, x, a, b, rng);
+        match drawn {
+            Some((u1, u2)) => update.apply_drawn(v, x, a, b, u1, u2),
+            None => update.apply(v, x, a, b, rng),
+        }
         if let (true, Some(e)) = (plus_ebest, ebest) {
             update.add_term(v, x, e, rng);
         }
@@ -576,8 +599,81 @@ impl SwarmSolver {
                 }
             }
             let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
-            self.move_particle(s, i, nepso_k.is_some(), ebest, &scratch.vmax, rng);
+            self.move_particle(s, i, nepso_k.is_some(), ebest, &scratch.vmax, None, rng);
         }
+        s.scratch = scratch;
+    }
+
+    /// [`SwarmSolver::step`] in its fastest copy for this CPU: the same
+    /// bits and the same generator state after it in every copy.
+    fn step_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
+        #[cfg(target_arch = "x86_64")]
+        if WideStream::available()
+            && std::is_x86_feature_detected!("avx2")
+            && std::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above) and
+            // AVX-512F/VL for the stream (`available`).
+            unsafe { self.step_wide(s, rng) };
+            return;
+        }
+        self.step(s, rng);
+    }
+
+    /// [`SwarmSolver::step_drawn_first`] from the generator's own words
+    /// sixteen blocks per refill ([`WideStream`]; `rng` moves past them at
+    /// the end), compiled for AVX2 so the loops over components run on
+    /// 256-bit registers: the same IEEE operations in the same order (Rust
+    /// never fuses or reorders them), so the same bits. Not 512-bit: on
+    /// this machine 512-bit floating-point code slowed the objective's
+    /// `cos` around it by 9 % (perf samples), more than it saved.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2, FMA, AVX-512F and AVX-512VL.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn step_wide(&self, s: &mut SwarmState, rng: &mut SearchRng) {
+        self.step_drawn_first(s, &mut WideStream::new(rng));
+    }
+
+    /// [`SwarmSolver::step`] with every draw of the step made first, in the
+    /// same order, when the rule's factors are its only draws (see
+    /// [`SwarmSolver::factors_are_the_only_draws`]; otherwise it is `step`):
+    /// the per-swarm e_best, then every factor, particle by particle, then
+    /// the arithmetic. The same bits as `step`; faster with a source that
+    /// fills many draws at once ([`WideStream`]). Pure in `(state, rng)`.
+    #[inline(always)]
+    pub fn step_drawn_first<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
+        if !self.factors_are_the_only_draws() {
+            self.step(s, rng);
+            return;
+        }
+        let mut scratch = std::mem::take(&mut s.scratch);
+        self.velocity_limits(s, &mut scratch.vmax);
+        let nepso_k = self.plan(s, &mut scratch);
+        let ebest_valid = match nepso_k {
+            Some(k) => self.draw_ebest(s, k, &mut scratch, rng),
+            None => false,
+        };
+        let update = self.update(nepso_k.is_some());
+        let per = match self.options.random_draw {
+            RandomDraw::PerDimension => s.dim,
+            RandomDraw::PerParticle => 1,
+        };
+        let (mut u1, mut u2) = (
+            std::mem::take(&mut scratch.u1),
+            std::mem::take(&mut scratch.u2),
+        );
+        u1.resize(s.n * per, 0.0);
+        u2.resize(s.n * per, 0.0);
+        update.draw_factors(rng, &mut u1, &mut u2);
+        let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
+        for i in 0..s.n {
+            let r = i * per..(i + 1) * per;
+            let drawn = Some((&u1[r.clone()], &u2[r]));
+            self.move_particle(s, i, nepso_k.is_some(), ebest, &scratch.vmax, drawn, rng);
+        }
+        (scratch.u1, scratch.u2) = (u1, u2);
         s.scratch = scratch;
     }
 
@@ -623,7 +719,7 @@ impl SwarmSolver {
             has_ebest = true;
         }
         let ebest = has_ebest.then_some(scratch.ebest.as_slice());
-        self.move_particle(s, i, eq18_active, ebest, &scratch.vmax, rng);
+        self.move_particle(s, i, eq18_active, ebest, &scratch.vmax, None, rng);
         s.scratch = scratch;
     }
 
@@ -769,7 +865,7 @@ impl Solver for SwarmSolver {
         match self.options.update {
             UpdateOrder::Synchronous => {
                 if s.asked > 0 {
-                    self.step(s, rng);
+                    self.step_dispatch(s, rng);
                 }
                 s.asked += 1;
                 out.clear();

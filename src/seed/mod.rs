@@ -5,6 +5,9 @@
 
 use rand::SeedableRng;
 
+mod wide;
+pub use wide::{Kernel, WideStream};
+
 /// The random number generator used by every solver. ChaCha8 is fast, has a
 /// documented, platform-independent stream, and its state serialises (serde),
 /// which the checkpoints need.

@@ -1,0 +1,524 @@
+//! The search generator's stream sixteen ChaCha8 blocks at a time.
+//!
+//! [`WideStream`] borrows a [`SearchRng`] for a stretch of draws (one
+//! synchronous swarm step), serves exactly the 32-bit words the generator
+//! itself would have served, in the same order, and on drop moves the
+//! generator past the words it served (`set_word_pos`). Everything drawn
+//! through it, and everything drawn from the generator afterwards, is
+//! therefore bit for bit what drawing from the generator directly gives.
+//!
+//! Why: rand_chacha computes four blocks per refill with AVX2, where two
+//! of the four rotations of a quarter round take three instructions each,
+//! and the generator's buffer is checked at every draw. With AVX-512VL the
+//! rotations are one instruction (`vprold`, here on 256-bit registers),
+//! sixteen blocks are computed per refill, and a whole step's uniform
+//! draws are converted from the buffer in one vectorised loop
+//! ([`WideStream::unit_f64_pairs`]). Without AVX-512VL the stream is not
+//! used (see [`WideStream::available`]); the portable block function below
+//! exists so that tests can check the word order on any machine.
+
+use super::SearchRng;
+use rand::RngCore;
+
+/// Blocks per refill.
+const BLOCKS: usize = 16;
+/// Words per block.
+const BLOCK_WORDS: usize = 16;
+/// Words per refill.
+const WORDS: usize = BLOCKS * BLOCK_WORDS;
+/// "expand 32-byte k".
+const SIGMA: [u32; 4] = [0x6170_7865, 0x3320_646e, 0x7962_2d32, 0x6b20_6574];
+/// ChaCha8: four double rounds.
+const DOUBLE_ROUNDS: usize = 4;
+
+/// Which block function a stream uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    /// Scalar Rust, any CPU (for tests).
+    Portable,
+    /// AVX-512VL on 256-bit registers, two blocks per register.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+/// A borrowed [`SearchRng`] read sixteen blocks at a time. Implements
+/// [`RngCore`] with the generator's own word semantics: `next_u32` takes
+/// one word, `next_u64` two (the first is the low half), `fill_bytes`
+/// `ceil(len / 4)` words, little-endian.
+pub struct WideStream<'a> {
+    rng: &'a mut SearchRng,
+    kernel: Kernel,
+    key: [u32; 8],
+    nonce: [u32; 2],
+    /// Block counter of `buf[0]`.
+    block: u64,
+    /// Index of the next word to serve; `WORDS` when `buf` is used up.
+    pos: usize,
+    /// Whether `buf` holds the blocks from `block` on.
+    filled: bool,
+    buf: [u32; WORDS],
+}
+
+impl<'a> WideStream<'a> {
+    /// Whether this CPU has the fast block function (AVX-512F with
+    /// AVX-512VL, for one-instruction rotations on 256-bit registers);
+    /// without it a caller should draw from the generator directly.
+    pub fn available() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// The stream with the fastest block function this CPU has.
+    pub fn new(rng: &'a mut SearchRng) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if Self::available() {
+            return Self::with_kernel(rng, Kernel::Avx512);
+        }
+        Self::with_kernel(rng, Kernel::Portable)
+    }
+
+    /// The stream with a chosen block function (for tests and benchmarks).
+    /// Panics if the CPU lacks it.
+    pub fn with_kernel(rng: &'a mut SearchRng, kernel: Kernel) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if kernel == Kernel::Avx512 {
+            assert!(Self::available(), "this CPU has no AVX-512F/VL");
+        }
+        let seed = rng.get_seed();
+        let mut key = [0u32; 8];
+        for (k, c) in key.iter_mut().zip(seed.chunks_exact(4)) {
+            *k = u32::from_le_bytes([c[0], c[1], c[2], c[3]]);
+        }
+        let stream = rng.get_stream();
+        let word = rng.get_word_pos();
+        // The counter is 64 bits (a 68-bit word position); it wraps, as the
+        // generator's does.
+        let block = (word / BLOCK_WORDS as u128) as u64;
+        WideStream {
+            kernel,
+            key,
+            nonce: [stream as u32, (stream >> 32) as u32],
+            block,
+            pos: (word % BLOCK_WORDS as u128) as usize,
+            filled: false,
+            buf: [0; WORDS],
+            rng,
+        }
+    }
+
+    /// Word position (in the generator's stream) of the next word served.
+    fn word_pos(&self) -> u128 {
+        u128::from(self.block) * BLOCK_WORDS as u128 + self.pos as u128
+    }
+
+    /// Make `buf[pos]` valid: compute the blocks it lies in.
+    #[cold]
+    fn refill(&mut self) {
+        if self.filled {
+            // `pos == WORDS`: move on to the next sixteen blocks.
+            self.block = self.block.wrapping_add(BLOCKS as u64);
+            self.pos -= WORDS;
+        }
+        match self.kernel {
+            Kernel::Portable => blocks_portable(&self.key, self.nonce, self.block, &mut self.buf),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `with_kernel` checked that the CPU has AVX-512F and VL.
+            Kernel::Avx512 => unsafe {
+                blocks_avx512(&self.key, self.nonce, self.block, &mut self.buf)
+            },
+        }
+        self.filled = true;
+    }
+}
+
+impl WideStream<'_> {
+    /// `u1[j]` then `u2[j]` for each `j`, as `rng.random::<f64>()` draws
+    /// them one after the other (rand's `StandardUniform` for f64: the top
+    /// 53 bits of a `next_u64`, times 2^-53). Straight from the buffer, in
+    /// a loop the compiler vectorises; only a pair that straddles a refill
+    /// is drawn word by word.
+    #[inline(always)]
+    pub fn unit_f64_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        let m = u1.len().min(u2.len());
+        let mut j = 0;
+        while j < m {
+            if !self.filled || self.pos >= WORDS {
+                self.refill();
+            }
+            // Whole pairs (four words) left in the buffer.
+            let take = ((WORDS - self.pos) / 4).min(m - j);
+            if take == 0 {
+                u1[j] = unit_f64(self.next_u64());
+                u2[j] = unit_f64(self.next_u64());
+                j += 1;
+                continue;
+            }
+            let w = &self.buf[self.pos..self.pos + 4 * take];
+            let (o1, o2) = (&mut u1[j..j + take], &mut u2[j..j + take]);
+            for k in 0..take {
+                let a = (u64::from(w[4 * k + 1]) << 32) | u64::from(w[4 * k]);
+                let b = (u64::from(w[4 * k + 3]) << 32) | u64::from(w[4 * k + 2]);
+                o1[k] = unit_f64(a);
+                o2[k] = unit_f64(b);
+            }
+            self.pos += 4 * take;
+            j += take;
+        }
+    }
+}
+
+/// rand's `StandardUniform` f64 from one `next_u64`: `2^-53 (x >> 11)`,
+/// in `[0, 1)`. The 53-bit integer is converted in two exact halves (each
+/// below 2^52, placed in a double's mantissa and the exponent's offset
+/// subtracted), because x86 without AVX-512DQ has no vector conversion
+/// from 64-bit integers; every step is exact, so the value is the one
+/// `(x >> 11) as f64` gives, and the loop vectorises on 256-bit registers.
+#[inline(always)]
+fn unit_f64(x: u64) -> f64 {
+    const SCALE: f64 = 1.0 / (1u64 << 53) as f64;
+    const TWO52: f64 = 4_503_599_627_370_496.0;
+    const TWO32: f64 = 4_294_967_296.0;
+    let v = x >> 11;
+    let hi = f64::from_bits(TWO52.to_bits() | (v >> 32)) - TWO52;
+    let lo = f64::from_bits(TWO52.to_bits() | (v & 0xffff_ffff)) - TWO52;
+    SCALE * (hi * TWO32 + lo)
+}
+
+impl Drop for WideStream<'_> {
+    fn drop(&mut self) {
+        // The generator continues right after the last word served. This
+        // also runs when a panic unwinds through the step.
+        let pos = self.word_pos();
+        self.rng.set_word_pos(pos);
+    }
+}
+
+impl RngCore for WideStream<'_> {
+    #[inline]
+    fn next_u32(&mut self) -> u32 {
+        if !self.filled || self.pos >= WORDS {
+            self.refill();
+        }
+        let w = self.buf[self.pos];
+        self.pos += 1;
+        w
+    }
+
+    #[inline]
+    fn next_u64(&mut self) -> u64 {
+        if self.filled && self.pos + 1 < WORDS {
+            let (lo, hi) = (self.buf[self.pos], self.buf[self.pos + 1]);
+            self.pos += 2;
+            return (u64::from(hi) << 32) | u64::from(lo);
+        }
+        let lo = self.next_u32();
+        let hi = self.next_u32();
+        (u64::from(hi) << 32) | u64::from(lo)
+    }
+
+    fn fill_bytes(&mut self, dest: &mut [u8]) {
+        for chunk in dest.chunks_mut(4) {
+            let w = self.next_u32().to_le_bytes();
+            chunk.copy_from_slice(&w[..chunk.len()]);
+        }
+    }
+}
+
+/// One ChaCha quarter round on words `a, b, c, d` of `x`.
+#[inline(always)]
+fn quarter(x: &mut [u32; 16], a: usize, b: usize, c: usize, d: usize) {
+    x[a] = x[a].wrapping_add(x[b]);
+    x[d] = (x[d] ^ x[a]).rotate_left(16);
+    x[c] = x[c].wrapping_add(x[d]);
+    x[b] = (x[b] ^ x[c]).rotate_left(12);
+    x[a] = x[a].wrapping_add(x[b]);
+    x[d] = (x[d] ^ x[a]).rotate_left(8);
+    x[c] = x[c].wrapping_add(x[d]);
+    x[b] = (x[b] ^ x[c]).rotate_left(7);
+}
+
+/// Sixteen ChaCha8 blocks from counter `block` on, block after block, in
+/// scalar Rust (the reference the vector copy is tested against).
+pub fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
+    for (j, o) in out.chunks_exact_mut(BLOCK_WORDS).enumerate() {
+        let ctr = block.wrapping_add(j as u64);
+        let mut input = [0u32; 16];
+        input[..4].copy_from_slice(&SIGMA);
+        input[4..12].copy_from_slice(key);
+        input[12] = ctr as u32;
+        input[13] = (ctr >> 32) as u32;
+        input[14] = nonce[0];
+        input[15] = nonce[1];
+        let mut x = input;
+        for _ in 0..DOUBLE_ROUNDS {
+            quarter(&mut x, 0, 4, 8, 12);
+            quarter(&mut x, 1, 5, 9, 13);
+            quarter(&mut x, 2, 6, 10, 14);
+            quarter(&mut x, 3, 7, 11, 15);
+            quarter(&mut x, 0, 5, 10, 15);
+            quarter(&mut x, 1, 6, 11, 12);
+            quarter(&mut x, 2, 7, 8, 13);
+            quarter(&mut x, 3, 4, 9, 14);
+        }
+        for ((o, &w), &i) in o.iter_mut().zip(&x).zip(&input) {
+            *o = w.wrapping_add(i);
+        }
+    }
+}
+
+/// [`blocks_portable`] with AVX-512VL on 256-bit registers: each register
+/// holds one row of two blocks (a 128-bit lane per block), four such groups
+/// run interleaved for instruction-level parallelism (twice, for sixteen
+/// blocks), the rotations are single instructions (`vprold`), and a swap of
+/// 128-bit lanes writes each block's sixteen words in order. 256-bit rather
+/// than 512-bit registers: on this class of Xeon, 512-bit code lowers the
+/// clock of everything around it (measured: the objective's `cos` ran 9 %
+/// slower), which cost more than the wider registers gained.
+///
+/// # Safety
+/// The CPU must support AVX-512F and AVX-512VL.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512vl")]
+pub unsafe fn blocks_avx512(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
+    use std::arch::x86_64::*;
+    /// Register groups per pass (two blocks each).
+    const GROUPS: usize = 4;
+    const PASSES: usize = BLOCKS / (2 * GROUPS);
+    // One row of the input, the same in each block's 128-bit lane.
+    let row = |w: &[u32]| {
+        _mm256_broadcastsi128_si256(_mm_set_epi32(
+            w[3] as i32,
+            w[2] as i32,
+            w[1] as i32,
+            w[0] as i32,
+        ))
+    };
+    let a0 = row(&SIGMA);
+    let b0 = row(&key[..4]);
+    let c0 = row(&key[4..]);
+    let nonce64 = (u64::from(nonce[1]) << 32) | u64::from(nonce[0]);
+    let dst = out.as_mut_ptr() as *mut __m256i;
+    for pass in 0..PASSES {
+        // Row d of group g: per lane j, the 64-bit counter
+        // block + 2 (GROUPS pass + g) + j, then the nonce; the 64-bit adds
+        // carry into the high word as the generator's counter does.
+        let mut d0 = [_mm256_setzero_si256(); GROUPS];
+        for (g, d) in d0.iter_mut().enumerate() {
+            let c = block.wrapping_add(2 * (GROUPS * pass + g) as u64);
+            *d = _mm256_set_epi64x(
+                nonce64 as i64,
+                c.wrapping_add(1) as i64,
+                nonce64 as i64,
+                c as i64,
+            );
+        }
+        let (mut a, mut b, mut c, mut d) = ([a0; GROUPS], [b0; GROUPS], [c0; GROUPS], d0);
+        macro_rules! qr {
+            () => {
+                for g in 0..GROUPS {
+                    a[g] = _mm256_add_epi32(a[g], b[g]);
+                    d[g] = _mm256_rol_epi32::<16>(_mm256_xor_si256(d[g], a[g]));
+                    c[g] = _mm256_add_epi32(c[g], d[g]);
+                    b[g] = _mm256_rol_epi32::<12>(_mm256_xor_si256(b[g], c[g]));
+                    a[g] = _mm256_add_epi32(a[g], b[g]);
+                    d[g] = _mm256_rol_epi32::<8>(_mm256_xor_si256(d[g], a[g]));
+                    c[g] = _mm256_add_epi32(c[g], d[g]);
+                    b[g] = _mm256_rol_epi32::<7>(_mm256_xor_si256(b[g], c[g]));
+                }
+            };
+        }
+        for _ in 0..DOUBLE_ROUNDS {
+            // Column round.
+            qr!();
+            // Diagonal round: rotate rows b, c, d left by 1, 2, 3 words
+            // within each block's lane, so the columns become the diagonals.
+            for g in 0..GROUPS {
+                b[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(b[g]);
+                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
+                d[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(d[g]);
+            }
+            qr!();
+            for g in 0..GROUPS {
+                b[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(b[g]);
+                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
+                d[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(d[g]);
+            }
+        }
+        for g in 0..GROUPS {
+            let ra = _mm256_add_epi32(a[g], a0);
+            let rb = _mm256_add_epi32(b[g], b0);
+            let rc = _mm256_add_epi32(c[g], c0);
+            let rd = _mm256_add_epi32(d[g], d0[g]);
+            // Block j = lanes j of a, b, c, d.
+            let ab0 = _mm256_permute2x128_si256::<0x20>(ra, rb);
+            let cd0 = _mm256_permute2x128_si256::<0x20>(rc, rd);
+            let ab1 = _mm256_permute2x128_si256::<0x31>(ra, rb);
+            let cd1 = _mm256_permute2x128_si256::<0x31>(rc, rd);
+            let k = 4 * (GROUPS * pass + g);
+            // SAFETY: `out` holds BLOCKS = 2 * GROUPS * PASSES blocks of
+            // two 32-byte halves each; unaligned stores.
+            unsafe {
+                _mm256_storeu_si256(dst.add(k), ab0);
+                _mm256_storeu_si256(dst.add(k + 1), cd0);
+                _mm256_storeu_si256(dst.add(k + 2), ab1);
+                _mm256_storeu_si256(dst.add(k + 3), cd1);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// `n` words from the generator itself, from word position `start`.
+    fn reference(seed: u64, stream: u64, start: u128, n: usize) -> Vec<u32> {
+        let mut r = SearchRng::seed_from_u64(seed);
+        r.set_stream(stream);
+        r.set_word_pos(start);
+        (0..n).map(|_| r.next_u32()).collect()
+    }
+
+    fn kernels() -> Vec<Kernel> {
+        let mut k = vec![Kernel::Portable];
+        #[cfg(target_arch = "x86_64")]
+        if WideStream::available() {
+            k.push(Kernel::Avx512);
+        }
+        k
+    }
+
+    #[test]
+    fn words_equal_the_generators() {
+        // Positions inside a block, at a refill boundary, and just before
+        // the 64-bit block counter wraps (the carry into word 13).
+        let starts: [u128; 6] = [0, 5, 63, 256 + 17, 1 << 40, (1u128 << 68) - 40];
+        for kernel in kernels() {
+            for &start in &starts {
+                for stream in [0u64, 0x0123_4567_89ab_cdef] {
+                    let want = reference(11, stream, start, 700);
+                    let mut r = SearchRng::seed_from_u64(11);
+                    r.set_stream(stream);
+                    r.set_word_pos(start);
+                    let got: Vec<u32> = {
+                        let mut w = WideStream::with_kernel(&mut r, kernel);
+                        (0..700).map(|_| w.next_u32()).collect()
+                    };
+                    assert_eq!(got, want, "{kernel:?} from word {start}, stream {stream}");
+                    // The generator resumes right after the words served.
+                    let next = reference(11, stream, start.wrapping_add(700) % (1 << 68), 3);
+                    let resumed: Vec<u32> = (0..3).map(|_| r.next_u32()).collect();
+                    assert_eq!(resumed, next, "{kernel:?} resume from {start}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn mixed_draws_match_in_order() {
+        // u64 at an odd word position straddles a refill; floats, normals
+        // and bytes all take the generator's words in the same order.
+        for kernel in kernels() {
+            let mut a = SearchRng::seed_from_u64(5);
+            let mut b = SearchRng::seed_from_u64(5);
+            let mut want = Vec::new();
+            let mut got = Vec::new();
+            {
+                let mut w = WideStream::with_kernel(&mut b, kernel);
+                for i in 0..2000 {
+                    match i % 5 {
+                        0 => {
+                            want.push(u64::from(a.next_u32()));
+                            got.push(u64::from(w.next_u32()));
+                        }
+                        1 | 2 => {
+                            want.push(a.next_u64());
+                            got.push(w.next_u64());
+                        }
+                        3 => {
+                            let (x, y): (f64, f64) = (
+                                a.sample(rand_distr::StandardNormal),
+                                w.sample(rand_distr::StandardNormal),
+                            );
+                            want.push(x.to_bits());
+                            got.push(y.to_bits());
+                        }
+                        _ => {
+                            let (mut x, mut y) = ([0u8; 7], [0u8; 7]);
+                            a.fill_bytes(&mut x);
+                            w.fill_bytes(&mut y);
+                            want.push(u64::from_le_bytes([
+                                x[0], x[1], x[2], x[3], x[4], x[5], x[6], 0,
+                            ]));
+                            got.push(u64::from_le_bytes([
+                                y[0], y[1], y[2], y[3], y[4], y[5], y[6], 0,
+                            ]));
+                        }
+                    }
+                }
+            }
+            assert_eq!(got, want, "{kernel:?}");
+            assert_eq!(a.next_u64(), b.next_u64(), "{kernel:?}: resumed");
+            assert_eq!(a.get_word_pos(), b.get_word_pos());
+        }
+    }
+
+    #[test]
+    fn the_split_conversion_is_exact() {
+        for x in [
+            0u64,
+            1 << 11,
+            u64::MAX,
+            (1 << 63) | 0x7ff,
+            0x0123_4567_89ab_cdef,
+            1 << 43,
+            (1 << 43) - 1,
+        ] {
+            let want = (1.0 / (1u64 << 53) as f64) * (x >> 11) as f64;
+            assert_eq!(unit_f64(x).to_bits(), want.to_bits(), "{x:#x}");
+        }
+    }
+
+    #[test]
+    fn unit_pairs_are_rands_floats() {
+        // Lengths that fit the buffer and ones that straddle a refill.
+        for kernel in kernels() {
+            let mut a = SearchRng::seed_from_u64(21);
+            let mut b = SearchRng::seed_from_u64(21);
+            let mut w = WideStream::with_kernel(&mut b, kernel);
+            for m in [10usize, 16, 3, 7, 300, 16, 1, 9, 16, 1000, 16, 13] {
+                let (mut u1, mut u2) = (vec![0.0; m], vec![0.0; m]);
+                w.unit_f64_pairs(&mut u1, &mut u2);
+                for j in 0..m {
+                    assert_eq!(
+                        u1[j].to_bits(),
+                        a.random::<f64>().to_bits(),
+                        "{kernel:?} m {m}"
+                    );
+                    assert_eq!(
+                        u2[j].to_bits(),
+                        a.random::<f64>().to_bits(),
+                        "{kernel:?} m {m}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_unused_stream_leaves_the_generator_alone() {
+        let mut a = SearchRng::seed_from_u64(9);
+        let mut b = SearchRng::seed_from_u64(9);
+        a.next_u32();
+        b.next_u32();
+        drop(WideStream::new(&mut b));
+        assert_eq!(a.random::<f64>().to_bits(), b.random::<f64>().to_bits());
+    }
+}
