@@ -35,6 +35,14 @@ pub trait Draws {
             *q = self.uniform01();
         }
     }
+    /// `u1[j] = abs_normal()` then `u2[j] = abs_normal()` for each `j`.
+    #[inline(always)]
+    fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+            *p = self.abs_normal();
+            *q = self.abs_normal();
+        }
+    }
 }
 
 impl Draws for SearchRng {
@@ -52,11 +60,11 @@ impl Draws for SearchRng {
 /// The generator's own words (see [`WideStream`]), so the same draws; the
 /// uniform pairs come from its buffer in one vectorised loop.
 impl Draws for WideStream<'_> {
-    #[inline]
+    #[inline(always)]
     fn uniform01(&mut self) -> f64 {
         self.random::<f64>()
     }
-    #[inline]
+    #[inline(always)]
     fn abs_normal(&mut self) -> f64 {
         let z: f64 = self.sample(StandardNormal);
         z.abs()
@@ -64,6 +72,23 @@ impl Draws for WideStream<'_> {
     #[inline(always)]
     fn uniform01_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
         self.unit_f64_pairs(u1, u2);
+    }
+    #[inline(always)]
+    fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        wide_abs_normal_pairs(self, u1, u2);
+    }
+}
+
+/// The normal pairs of [`WideStream`] in a function of their own: inside
+/// the (large) swarm step the compiler would not inline rand_distr's
+/// ziggurat, and a call per draw cost more than the draw.
+#[inline(never)]
+fn wide_abs_normal_pairs(w: &mut WideStream<'_>, u1: &mut [f64], u2: &mut [f64]) {
+    for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+        let z: f64 = w.sample(StandardNormal);
+        *p = z.abs();
+        let z: f64 = w.sample(StandardNormal);
+        *q = z.abs();
     }
 }
 
@@ -225,12 +250,7 @@ impl Update {
     pub fn draw_factors<D: Draws>(&self, rng: &mut D, u1: &mut [f64], u2: &mut [f64]) {
         match self.factors {
             Factors::Uniform { .. } => rng.uniform01_pairs(u1, u2),
-            Factors::AbsNormal => {
-                for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
-                    *p = rng.abs_normal();
-                    *q = rng.abs_normal();
-                }
-            }
+            Factors::AbsNormal => rng.abs_normal_pairs(u1, u2),
         }
     }
 

@@ -190,6 +190,18 @@ fn unit_f64(x: u64) -> f64 {
     SCALE * (hi * TWO32 + lo)
 }
 
+impl WideStream<'_> {
+    /// `next_u64` across a refill, out of line so the common case stays
+    /// small enough to inline into the callers' loops (the ziggurat's).
+    #[cold]
+    #[inline(never)]
+    fn next_u64_slow(&mut self) -> u64 {
+        let lo = self.next_u32();
+        let hi = self.next_u32();
+        (u64::from(hi) << 32) | u64::from(lo)
+    }
+}
+
 impl Drop for WideStream<'_> {
     fn drop(&mut self) {
         // The generator continues right after the last word served. This
@@ -200,7 +212,7 @@ impl Drop for WideStream<'_> {
 }
 
 impl RngCore for WideStream<'_> {
-    #[inline]
+    #[inline(always)]
     fn next_u32(&mut self) -> u32 {
         if !self.filled || self.pos >= WORDS {
             self.refill();
@@ -210,16 +222,14 @@ impl RngCore for WideStream<'_> {
         w
     }
 
-    #[inline]
+    #[inline(always)]
     fn next_u64(&mut self) -> u64 {
         if self.filled && self.pos + 1 < WORDS {
             let (lo, hi) = (self.buf[self.pos], self.buf[self.pos + 1]);
             self.pos += 2;
             return (u64::from(hi) << 32) | u64::from(lo);
         }
-        let lo = self.next_u32();
-        let hi = self.next_u32();
-        (u64::from(hi) << 32) | u64::from(lo)
+        self.next_u64_slow()
     }
 
     fn fill_bytes(&mut self, dest: &mut [u8]) {
