@@ -35,14 +35,6 @@ pub trait Draws {
             *q = self.uniform01();
         }
     }
-    /// `u1[j] = abs_normal()` then `u2[j] = abs_normal()` for each `j`.
-    #[inline(always)]
-    fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
-        for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
-            *p = self.abs_normal();
-            *q = self.abs_normal();
-        }
-    }
 }
 
 impl Draws for SearchRng {
@@ -72,23 +64,6 @@ impl Draws for WideStream<'_> {
     #[inline(always)]
     fn uniform01_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
         self.unit_f64_pairs(u1, u2);
-    }
-    #[inline(always)]
-    fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
-        wide_abs_normal_pairs(self, u1, u2);
-    }
-}
-
-/// The normal pairs of [`WideStream`] in a function of their own: inside
-/// the (large) swarm step the compiler would not inline rand_distr's
-/// ziggurat, and a call per draw cost more than the draw.
-#[inline(never)]
-fn wide_abs_normal_pairs(w: &mut WideStream<'_>, u1: &mut [f64], u2: &mut [f64]) {
-    for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
-        let z: f64 = w.sample(StandardNormal);
-        *p = z.abs();
-        let z: f64 = w.sample(StandardNormal);
-        *q = z.abs();
     }
 }
 
@@ -250,7 +225,12 @@ impl Update {
     pub fn draw_factors<D: Draws>(&self, rng: &mut D, u1: &mut [f64], u2: &mut [f64]) {
         match self.factors {
             Factors::Uniform { .. } => rng.uniform01_pairs(u1, u2),
-            Factors::AbsNormal => rng.abs_normal_pairs(u1, u2),
+            Factors::AbsNormal => {
+                for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+                    *p = rng.abs_normal();
+                    *q = rng.abs_normal();
+                }
+            }
         }
     }
 

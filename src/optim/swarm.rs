@@ -608,14 +608,21 @@ impl SwarmSolver {
     /// bits and the same generator state after it in every copy.
     fn step_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
         #[cfg(target_arch = "x86_64")]
-        if WideStream::available()
-            && std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
         {
-            // SAFETY: the CPU has AVX2 and FMA (checked just above) and
-            // AVX-512F/VL for the stream (`available`).
-            unsafe { self.step_wide(s, rng) };
-            return;
+            // Only the uniform factors gain: the Gaussian ones (variant 3,
+            // NEPSO) draw through rand_distr's ziggurat, which the compiler
+            // does not inline into the stream's loop (measured 1 % slower).
+            let uniform = !matches!(self.rule, Rule::Variant3 | Rule::Nepso { .. });
+            if uniform
+                && WideStream::available()
+                && std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("fma")
+            {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above) and
+                // AVX-512F/VL for the stream (`available`).
+                unsafe { self.step_wide(s, rng) };
+                return;
+            }
         }
         self.step(s, rng);
     }
