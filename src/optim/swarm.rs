@@ -496,9 +496,10 @@ impl SwarmSolver {
     /// the move and the bounds. `ebest` is used when `ebest_valid` and
     /// eq. (18) is in force. `vmax` is the per-dimension velocity limit
     /// (empty: none). `drawn` holds this particle's factor draws when the
-    /// step drew them beforehand (else they are drawn here). The attractors are read in place (no copy), and the
-    /// rule's and the bound handling's choices are made once per particle,
-    /// outside the loops over dimensions.
+    /// step drew them beforehand (else they are drawn here). The attractors
+    /// are read in place (no copy), and the rule's and the bound handling's
+    /// choices are made once per particle, outside the loops over
+    /// dimensions.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn move_particle<D: Draws>(
