@@ -645,10 +645,10 @@ impl SwarmSolver {
     }
 
     /// [`SwarmSolver::step`] with every draw of the step made first, in the
-    /// same order, when the rule's factors are its only draws (see
-    /// [`SwarmSolver::factors_are_the_only_draws`]; otherwise it is `step`):
-    /// the per-swarm e_best, then every factor, particle by particle, then
-    /// the arithmetic. The same bits as `step`; faster with a source that
+    /// same order, when the rule's factors are its only draws (not so with
+    /// `bounds = "random"`, an e_best per particle or `eq17_plus_ebest`;
+    /// then it is `step`): the per-swarm e_best, then every factor,
+    /// particle by particle, then the arithmetic. The same bits as `step`; faster with a source that
     /// fills many draws at once ([`WideStream`]). Pure in `(state, rng)`.
     #[inline(always)]
     pub fn step_drawn_first<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
