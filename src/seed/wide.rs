@@ -9,13 +9,14 @@
 //!
 //! Why: rand_chacha computes four blocks per refill with AVX2, where two
 //! of the four rotations of a quarter round take three instructions each,
-//! and the generator's buffer is checked at every draw. With AVX-512VL the
-//! rotations are one instruction (`vprold`, here on 256-bit registers),
-//! sixteen blocks are computed per refill, and a whole step's uniform
-//! draws are converted from the buffer in one vectorised loop
-//! ([`WideStream::unit_f64_pairs`]). Without AVX-512VL the stream is not
-//! used (see [`WideStream::available`]); the portable block function below
-//! exists so that tests can check the word order on any machine.
+//! and the generator's buffer is checked at every draw. With AVX-512F the
+//! rotations are one instruction (`vprold`), sixteen blocks are computed
+//! per refill on 512-bit registers, and a whole step's uniform draws are
+//! converted from the buffer in one loop on 256-bit registers
+//! (AVX-512DQ/VL; [`WideStream::unit_f64_pairs`]). Without those the
+//! stream is not used (see [`WideStream::available`]); the portable block
+//! function below exists so that tests can check the word order on any
+//! machine.
 
 use super::SearchRng;
 use rand::RngCore;
@@ -36,7 +37,8 @@ const DOUBLE_ROUNDS: usize = 4;
 pub enum Kernel {
     /// Scalar Rust, any CPU (for tests).
     Portable,
-    /// AVX-512VL on 256-bit registers, two blocks per register.
+    /// AVX-512F, four blocks per register (and AVX-512DQ/VL for the
+    /// conversion to floats).
     #[cfg(target_arch = "x86_64")]
     Avx512,
 }
@@ -60,13 +62,18 @@ pub struct WideStream<'a> {
 }
 
 impl<'a> WideStream<'a> {
-    /// Whether this CPU has the fast block function (AVX-512F with
-    /// AVX-512VL, for one-instruction rotations on 256-bit registers);
-    /// without it a caller should draw from the generator directly.
+    /// Whether this CPU has the fast block function (AVX-512F) and the
+    /// conversion from 64-bit integers on 256-bit registers (AVX-512DQ and
+    /// VL); without them a caller should draw from the generator directly.
     pub fn available() -> bool {
         #[cfg(target_arch = "x86_64")]
         {
-            std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl")
+            // Every AVX-512 CPU has AVX2; checked anyway, since the vector
+            // copies enable it.
+            std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512vl")
+                && std::is_x86_feature_detected!("avx512dq")
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
@@ -88,7 +95,7 @@ impl<'a> WideStream<'a> {
     pub fn with_kernel(rng: &'a mut SearchRng, kernel: Kernel) -> Self {
         #[cfg(target_arch = "x86_64")]
         if kernel == Kernel::Avx512 {
-            assert!(Self::available(), "this CPU has no AVX-512F/VL");
+            assert!(Self::available(), "this CPU has no AVX-512F/VL/DQ");
         }
         let seed = rng.get_seed();
         let mut key = [0u32; 8];
@@ -128,7 +135,7 @@ impl<'a> WideStream<'a> {
         match self.kernel {
             Kernel::Portable => blocks_portable(&self.key, self.nonce, self.block, &mut self.buf),
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `with_kernel` checked that the CPU has AVX-512F and VL.
+            // SAFETY: `with_kernel` checked that the CPU has AVX-512F, VL and DQ.
             Kernel::Avx512 => unsafe {
                 blocks_avx512(&self.key, self.nonce, self.block, &mut self.buf)
             },
@@ -161,16 +168,63 @@ impl WideStream<'_> {
             }
             let w = &self.buf[self.pos..self.pos + 4 * take];
             let (o1, o2) = (&mut u1[j..j + take], &mut u2[j..j + take]);
-            for k in 0..take {
-                let a = (u64::from(w[4 * k + 1]) << 32) | u64::from(w[4 * k]);
-                let b = (u64::from(w[4 * k + 3]) << 32) | u64::from(w[4 * k + 2]);
-                o1[k] = unit_f64(a);
-                o2[k] = unit_f64(b);
+            match self.kernel {
+                Kernel::Portable => unit_pairs_portable(w, o1, o2),
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `with_kernel` checked AVX-512F, VL and DQ.
+                Kernel::Avx512 => unsafe { unit_pairs_avx512(w, o1, o2) },
             }
             self.pos += 4 * take;
             j += take;
         }
     }
+}
+
+/// `o1[k]`, `o2[k]` from words `4k..4k + 4` of `w` (two `next_u64`s each).
+#[inline(always)]
+fn unit_pairs_portable(w: &[u32], o1: &mut [f64], o2: &mut [f64]) {
+    for k in 0..o1.len().min(o2.len()) {
+        let a = (u64::from(w[4 * k + 1]) << 32) | u64::from(w[4 * k]);
+        let b = (u64::from(w[4 * k + 3]) << 32) | u64::from(w[4 * k + 2]);
+        o1[k] = unit_f64(a);
+        o2[k] = unit_f64(b);
+    }
+}
+
+/// [`unit_pairs_portable`] with AVX-512DQ/VL's conversion from 64-bit
+/// integers on 256-bit registers: four pairs per pass. The same values: the
+/// 53-bit integers convert exactly, and the scaling is the same product.
+///
+/// # Safety
+/// The CPU must support AVX2, AVX-512F, AVX-512VL and AVX-512DQ; `w` must
+/// hold `4 * min(o1.len(), o2.len())` words.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512vl,avx512dq")]
+unsafe fn unit_pairs_avx512(w: &[u32], o1: &mut [f64], o2: &mut [f64]) {
+    use std::arch::x86_64::*;
+    const SCALE: f64 = 1.0 / (1u64 << 53) as f64;
+    let n = o1.len().min(o2.len());
+    assert!(w.len() >= 4 * n);
+    let scale = _mm256_set1_pd(SCALE);
+    let mut k = 0;
+    while k + 4 <= n {
+        // SAFETY: words 4k..4k + 16 and outputs k..k + 4 are in bounds
+        // (checked by the loop condition and the assert); unaligned access.
+        unsafe {
+            // As u64 lanes: [a_k, b_k, a_k+1, b_k+1], [a_k+2, b_k+2, ...].
+            let x0 = _mm256_loadu_si256(w.as_ptr().add(4 * k) as *const __m256i);
+            let x1 = _mm256_loadu_si256(w.as_ptr().add(4 * k + 8) as *const __m256i);
+            // [a_k, a_k+2, a_k+1, a_k+3], then in order.
+            let a = _mm256_permute4x64_epi64::<0b11_01_10_00>(_mm256_unpacklo_epi64(x0, x1));
+            let b = _mm256_permute4x64_epi64::<0b11_01_10_00>(_mm256_unpackhi_epi64(x0, x1));
+            let fa = _mm256_mul_pd(scale, _mm256_cvtepu64_pd(_mm256_srli_epi64::<11>(a)));
+            let fb = _mm256_mul_pd(scale, _mm256_cvtepu64_pd(_mm256_srli_epi64::<11>(b)));
+            _mm256_storeu_pd(o1.as_mut_ptr().add(k), fa);
+            _mm256_storeu_pd(o2.as_mut_ptr().add(k), fb);
+        }
+        k += 4;
+    }
+    unit_pairs_portable(&w[4 * k..], &mut o1[k..n], &mut o2[k..n]);
 }
 
 /// rand's `StandardUniform` f64 from one `next_u64`: `2^-53 (x >> 11)`,
@@ -282,27 +336,25 @@ pub fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u
     }
 }
 
-/// [`blocks_portable`] with AVX-512VL on 256-bit registers: each register
-/// holds one row of two blocks (a 128-bit lane per block), four such groups
-/// run interleaved for instruction-level parallelism (twice, for sixteen
-/// blocks), the rotations are single instructions (`vprold`), and a swap of
-/// 128-bit lanes writes each block's sixteen words in order. 256-bit rather
-/// than 512-bit registers: on this class of Xeon, 512-bit code lowers the
-/// clock of everything around it (measured: the objective's `cos` ran 9 %
-/// slower), which cost more than the wider registers gained.
+/// [`blocks_portable`] with AVX-512F: each register holds one row of four
+/// blocks (a 128-bit lane per block), four such groups run interleaved for
+/// instruction-level parallelism, the rotations are single instructions
+/// (`vprold`), and a 4 x 4 transpose of 128-bit lanes writes each block's
+/// sixteen words in order. Integer work only: unlike 512-bit
+/// floating-point code, it did not slow the objective's `cos` measurably
+/// (perf: 5489 against 5437 samples, while the block function itself took
+/// 324 samples against 586 for the same rounds on 256-bit registers).
 ///
 /// # Safety
-/// The CPU must support AVX-512F and AVX-512VL.
+/// The CPU must support AVX-512F.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512vl")]
+#[target_feature(enable = "avx512f")]
 pub unsafe fn blocks_avx512(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
     use std::arch::x86_64::*;
-    /// Register groups per pass (two blocks each).
-    const GROUPS: usize = 4;
-    const PASSES: usize = BLOCKS / (2 * GROUPS);
+    const GROUPS: usize = BLOCKS / 4;
     // One row of the input, the same in each block's 128-bit lane.
     let row = |w: &[u32]| {
-        _mm256_broadcastsi128_si256(_mm_set_epi32(
+        _mm512_broadcast_i32x4(_mm_set_epi32(
             w[3] as i32,
             w[2] as i32,
             w[1] as i32,
@@ -312,73 +364,85 @@ pub unsafe fn blocks_avx512(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &m
     let a0 = row(&SIGMA);
     let b0 = row(&key[..4]);
     let c0 = row(&key[4..]);
+    // Row d of group g: per lane j, the 64-bit counter block + 4g + j, then
+    // the nonce; the 64-bit adds carry into the high word as the
+    // generator's counter does.
     let nonce64 = (u64::from(nonce[1]) << 32) | u64::from(nonce[0]);
-    let dst = out.as_mut_ptr() as *mut __m256i;
-    for pass in 0..PASSES {
-        // Row d of group g: per lane j, the 64-bit counter
-        // block + 2 (GROUPS pass + g) + j, then the nonce; the 64-bit adds
-        // carry into the high word as the generator's counter does.
-        let mut d0 = [_mm256_setzero_si256(); GROUPS];
-        for (g, d) in d0.iter_mut().enumerate() {
-            let c = block.wrapping_add(2 * (GROUPS * pass + g) as u64);
-            *d = _mm256_set_epi64x(
-                nonce64 as i64,
-                c.wrapping_add(1) as i64,
-                nonce64 as i64,
-                c as i64,
-            );
-        }
-        let (mut a, mut b, mut c, mut d) = ([a0; GROUPS], [b0; GROUPS], [c0; GROUPS], d0);
-        macro_rules! qr {
-            () => {
-                for g in 0..GROUPS {
-                    a[g] = _mm256_add_epi32(a[g], b[g]);
-                    d[g] = _mm256_rol_epi32::<16>(_mm256_xor_si256(d[g], a[g]));
-                    c[g] = _mm256_add_epi32(c[g], d[g]);
-                    b[g] = _mm256_rol_epi32::<12>(_mm256_xor_si256(b[g], c[g]));
-                    a[g] = _mm256_add_epi32(a[g], b[g]);
-                    d[g] = _mm256_rol_epi32::<8>(_mm256_xor_si256(d[g], a[g]));
-                    c[g] = _mm256_add_epi32(c[g], d[g]);
-                    b[g] = _mm256_rol_epi32::<7>(_mm256_xor_si256(b[g], c[g]));
-                }
-            };
-        }
-        for _ in 0..DOUBLE_ROUNDS {
-            // Column round.
-            qr!();
-            // Diagonal round: rotate rows b, c, d left by 1, 2, 3 words
-            // within each block's lane, so the columns become the diagonals.
+    let mut d0 = [_mm512_setzero_si512(); GROUPS];
+    for (g, d) in d0.iter_mut().enumerate() {
+        let c = block.wrapping_add(4 * g as u64);
+        *d = _mm512_set_epi64(
+            nonce64 as i64,
+            c.wrapping_add(3) as i64,
+            nonce64 as i64,
+            c.wrapping_add(2) as i64,
+            nonce64 as i64,
+            c.wrapping_add(1) as i64,
+            nonce64 as i64,
+            c as i64,
+        );
+    }
+    let (mut a, mut b, mut c, mut d) = ([a0; GROUPS], [b0; GROUPS], [c0; GROUPS], d0);
+    macro_rules! qr {
+        () => {
             for g in 0..GROUPS {
-                b[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(b[g]);
-                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
-                d[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(d[g]);
+                a[g] = _mm512_add_epi32(a[g], b[g]);
+                d[g] = _mm512_rol_epi32::<16>(_mm512_xor_si512(d[g], a[g]));
+                c[g] = _mm512_add_epi32(c[g], d[g]);
+                b[g] = _mm512_rol_epi32::<12>(_mm512_xor_si512(b[g], c[g]));
+                a[g] = _mm512_add_epi32(a[g], b[g]);
+                d[g] = _mm512_rol_epi32::<8>(_mm512_xor_si512(d[g], a[g]));
+                c[g] = _mm512_add_epi32(c[g], d[g]);
+                b[g] = _mm512_rol_epi32::<7>(_mm512_xor_si512(b[g], c[g]));
             }
-            qr!();
-            for g in 0..GROUPS {
-                b[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(b[g]);
-                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
-                d[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(d[g]);
-            }
-        }
+        };
+    }
+    for _ in 0..DOUBLE_ROUNDS {
+        // Column round, then the diagonal round: rows b, c, d rotated left
+        // by 1, 2, 3 words within each block's lane, and back.
+        qr!();
         for g in 0..GROUPS {
-            let ra = _mm256_add_epi32(a[g], a0);
-            let rb = _mm256_add_epi32(b[g], b0);
-            let rc = _mm256_add_epi32(c[g], c0);
-            let rd = _mm256_add_epi32(d[g], d0[g]);
-            // Block j = lanes j of a, b, c, d.
-            let ab0 = _mm256_permute2x128_si256::<0x20>(ra, rb);
-            let cd0 = _mm256_permute2x128_si256::<0x20>(rc, rd);
-            let ab1 = _mm256_permute2x128_si256::<0x31>(ra, rb);
-            let cd1 = _mm256_permute2x128_si256::<0x31>(rc, rd);
-            let k = 4 * (GROUPS * pass + g);
-            // SAFETY: `out` holds BLOCKS = 2 * GROUPS * PASSES blocks of
-            // two 32-byte halves each; unaligned stores.
-            unsafe {
-                _mm256_storeu_si256(dst.add(k), ab0);
-                _mm256_storeu_si256(dst.add(k + 1), cd0);
-                _mm256_storeu_si256(dst.add(k + 2), ab1);
-                _mm256_storeu_si256(dst.add(k + 3), cd1);
-            }
+            b[g] = _mm512_shuffle_epi32::<0b00_11_10_01>(b[g]);
+            c[g] = _mm512_shuffle_epi32::<0b01_00_11_10>(c[g]);
+            d[g] = _mm512_shuffle_epi32::<0b10_01_00_11>(d[g]);
+        }
+        qr!();
+        for g in 0..GROUPS {
+            b[g] = _mm512_shuffle_epi32::<0b10_01_00_11>(b[g]);
+            c[g] = _mm512_shuffle_epi32::<0b01_00_11_10>(c[g]);
+            d[g] = _mm512_shuffle_epi32::<0b00_11_10_01>(d[g]);
+        }
+    }
+    let dst = out.as_mut_ptr() as *mut __m512i;
+    for g in 0..GROUPS {
+        let ra = _mm512_add_epi32(a[g], a0);
+        let rb = _mm512_add_epi32(b[g], b0);
+        let rc = _mm512_add_epi32(c[g], c0);
+        let rd = _mm512_add_epi32(d[g], d0[g]);
+        // 4 x 4 transpose of 128-bit lanes: block j = lanes j of a, b, c, d.
+        let t0 = _mm512_shuffle_i32x4::<0b01_00_01_00>(ra, rb);
+        let t1 = _mm512_shuffle_i32x4::<0b11_10_11_10>(ra, rb);
+        let t2 = _mm512_shuffle_i32x4::<0b01_00_01_00>(rc, rd);
+        let t3 = _mm512_shuffle_i32x4::<0b11_10_11_10>(rc, rd);
+        // SAFETY: `out` holds BLOCKS = 4 * GROUPS blocks of 64 bytes;
+        // unaligned stores.
+        unsafe {
+            _mm512_storeu_si512(
+                dst.add(4 * g),
+                _mm512_shuffle_i32x4::<0b10_00_10_00>(t0, t2),
+            );
+            _mm512_storeu_si512(
+                dst.add(4 * g + 1),
+                _mm512_shuffle_i32x4::<0b11_01_11_01>(t0, t2),
+            );
+            _mm512_storeu_si512(
+                dst.add(4 * g + 2),
+                _mm512_shuffle_i32x4::<0b10_00_10_00>(t1, t3),
+            );
+            _mm512_storeu_si512(
+                dst.add(4 * g + 3),
+                _mm512_shuffle_i32x4::<0b11_01_11_01>(t1, t3),
+            );
         }
     }
 }
