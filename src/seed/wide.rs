@@ -142,14 +142,22 @@ impl<'a> WideStream<'a> {
         }
         self.filled = true;
     }
-}
 
-impl WideStream<'_> {
+    /// `next_u64` across a refill, out of line so the common case stays
+    /// small enough to inline into the callers' loops (the ziggurat's).
+    #[cold]
+    #[inline(never)]
+    fn next_u64_slow(&mut self) -> u64 {
+        let lo = self.next_u32();
+        let hi = self.next_u32();
+        (u64::from(hi) << 32) | u64::from(lo)
+    }
+
     /// `u1[j]` then `u2[j]` for each `j`, as `rng.random::<f64>()` draws
     /// them one after the other (rand's `StandardUniform` for f64: the top
-    /// 53 bits of a `next_u64`, times 2^-53). Straight from the buffer, in
-    /// a loop the compiler vectorises; only a pair that straddles a refill
-    /// is drawn word by word.
+    /// 53 bits of a `next_u64`, times 2^-53). Straight from the buffer,
+    /// four pairs per pass with AVX-512; only a pair that straddles a
+    /// refill is drawn word by word.
     #[inline(always)]
     pub fn unit_f64_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
         let m = u1.len().min(u2.len());
@@ -228,32 +236,11 @@ unsafe fn unit_pairs_avx512(w: &[u32], o1: &mut [f64], o2: &mut [f64]) {
 }
 
 /// rand's `StandardUniform` f64 from one `next_u64`: `2^-53 (x >> 11)`,
-/// in `[0, 1)`. The 53-bit integer is converted in two exact halves (each
-/// below 2^52, placed in a double's mantissa and the exponent's offset
-/// subtracted), because x86 without AVX-512DQ has no vector conversion
-/// from 64-bit integers; every step is exact, so the value is the one
-/// `(x >> 11) as f64` gives, and the loop vectorises on 256-bit registers.
+/// in `[0, 1)` (the draws that straddle a refill, and the portable copy).
 #[inline(always)]
 fn unit_f64(x: u64) -> f64 {
     const SCALE: f64 = 1.0 / (1u64 << 53) as f64;
-    const TWO52: f64 = 4_503_599_627_370_496.0;
-    const TWO32: f64 = 4_294_967_296.0;
-    let v = x >> 11;
-    let hi = f64::from_bits(TWO52.to_bits() | (v >> 32)) - TWO52;
-    let lo = f64::from_bits(TWO52.to_bits() | (v & 0xffff_ffff)) - TWO52;
-    SCALE * (hi * TWO32 + lo)
-}
-
-impl WideStream<'_> {
-    /// `next_u64` across a refill, out of line so the common case stays
-    /// small enough to inline into the callers' loops (the ziggurat's).
-    #[cold]
-    #[inline(never)]
-    fn next_u64_slow(&mut self) -> u64 {
-        let lo = self.next_u32();
-        let hi = self.next_u32();
-        (u64::from(hi) << 32) | u64::from(lo)
-    }
+    SCALE * (x >> 11) as f64
 }
 
 impl Drop for WideStream<'_> {
@@ -541,22 +528,6 @@ mod tests {
             assert_eq!(got, want, "{kernel:?}");
             assert_eq!(a.next_u64(), b.next_u64(), "{kernel:?}: resumed");
             assert_eq!(a.get_word_pos(), b.get_word_pos());
-        }
-    }
-
-    #[test]
-    fn the_split_conversion_is_exact() {
-        for x in [
-            0u64,
-            1 << 11,
-            u64::MAX,
-            (1 << 63) | 0x7ff,
-            0x0123_4567_89ab_cdef,
-            1 << 43,
-            (1 << 43) - 1,
-        ] {
-            let want = (1.0 / (1u64 << 53) as f64) * (x >> 11) as f64;
-            assert_eq!(unit_f64(x).to_bits(), want.to_bits(), "{x:#x}");
         }
     }
 
