@@ -1,7 +1,7 @@
 //! The swarm step has several copies that must give the same bits: `step`
 //! (draw as you go) and `step_drawn_first` (every factor drawn before any
 //! particle moves), each from the generator itself or from `WideStream`
-//! (its words sixteen blocks at a time, portable or AVX-512). The pinned
+//! (its words sixteen blocks at a time, portable, AVX2 or AVX-512). The pinned
 //! hashes of `optim_pinned.rs` only see the copy this CPU runs; this test
 //! compares every copy with every other one on any CPU: positions,
 //! velocities and the generator's position after each step.
@@ -22,18 +22,9 @@ enum Path {
 }
 
 fn paths() -> Vec<Path> {
-    let mut p = vec![
-        Path::Step,
-        Path::DrawnFirst,
-        Path::WideDrawnFirst(Kernel::Portable),
-        Path::WideStep(Kernel::Portable),
-    ];
-    if WideStream::available() {
-        #[cfg(target_arch = "x86_64")]
-        p.extend([
-            Path::WideDrawnFirst(Kernel::Avx512),
-            Path::WideStep(Kernel::Avx512),
-        ]);
+    let mut p = vec![Path::Step, Path::DrawnFirst];
+    for k in WideStream::kernels() {
+        p.extend([Path::WideDrawnFirst(k), Path::WideStep(k)]);
     }
     p
 }

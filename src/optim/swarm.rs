@@ -615,12 +615,12 @@ impl SwarmSolver {
             // does not inline into the stream's loop (measured 1 % slower).
             let uniform = !matches!(self.rule, Rule::Variant3 | Rule::Nepso { .. });
             if uniform
-                && WideStream::available()
+                && WideStream::fastest().is_some()
                 && std::is_x86_feature_detected!("avx2")
                 && std::is_x86_feature_detected!("fma")
             {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above) and
-                // AVX-512F/VL for the stream (`available`).
+                // SAFETY: the CPU has AVX2 and FMA (checked just above); the
+                // stream picks a block function the CPU has (`fastest`).
                 unsafe { self.step_wide(s, rng) };
                 return;
             }
@@ -637,7 +637,7 @@ impl SwarmSolver {
     /// `cos` around it by 9 % (perf samples), more than it saved.
     ///
     /// # Safety
-    /// The CPU must support AVX2, FMA, AVX-512F and AVX-512VL.
+    /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn step_wide(&self, s: &mut SwarmState, rng: &mut SearchRng) {

@@ -7,16 +7,20 @@
 //! through it, and everything drawn from the generator afterwards, is
 //! therefore bit for bit what drawing from the generator directly gives.
 //!
-//! Why: rand_chacha computes four blocks per refill with AVX2, where two
-//! of the four rotations of a quarter round take three instructions each,
-//! and the generator's buffer is checked at every draw. With AVX-512F the
-//! rotations are one instruction (`vprold`), sixteen blocks are computed
-//! per refill on 512-bit registers, and a whole step's uniform draws are
-//! converted from the buffer in one loop on 256-bit registers
-//! (AVX-512DQ/VL; [`WideStream::unit_f64_pairs`]). Without those the
-//! stream is not used (see [`WideStream::available`]); the portable block
-//! function below exists so that tests can check the word order on any
-//! machine.
+//! Why: rand_chacha computes four blocks per refill, and the generator's
+//! buffer is checked at every draw, so a step's draws cannot run as one
+//! loop. The stream computes sixteen blocks per refill and converts a
+//! whole step's uniform draws from its buffer in one loop
+//! ([`WideStream::unit_f64_pairs`]). Two vector copies:
+//! * AVX-512F/VL/DQ: four blocks per 512-bit register, each rotation one
+//!   instruction (`vprold`), and DQ's conversion from 64-bit integers;
+//! * AVX2 (the AMD EPYC machines here have no AVX-512): two blocks per
+//!   256-bit register, the rotations by 16 and 8 as byte shuffles, and the
+//!   conversion as the exact two-halves sum (the integers have 53 bits).
+//!
+//! Without AVX2 the stream is not used (see [`WideStream::fastest`]); the
+//! portable block function below exists so that tests can check the word
+//! order on any machine.
 
 use super::SearchRng;
 use rand::RngCore;
@@ -37,6 +41,9 @@ const DOUBLE_ROUNDS: usize = 4;
 pub enum Kernel {
     /// Scalar Rust, any CPU (for tests).
     Portable,
+    /// AVX2, two blocks per register.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
     /// AVX-512F, four blocks per register (and AVX-512DQ/VL for the
     /// conversion to floats).
     #[cfg(target_arch = "x86_64")]
@@ -62,41 +69,56 @@ pub struct WideStream<'a> {
 }
 
 impl<'a> WideStream<'a> {
-    /// Whether this CPU has the fast block function (AVX-512F) and the
-    /// conversion from 64-bit integers on 256-bit registers (AVX-512DQ and
-    /// VL); without them a caller should draw from the generator directly.
-    pub fn available() -> bool {
+    /// The fastest block function this CPU has, if it has a vector one:
+    /// AVX-512 (F, VL and DQ for the conversion to floats), else AVX2.
+    /// Without either a caller should draw from the generator directly.
+    pub fn fastest() -> Option<Kernel> {
         #[cfg(target_arch = "x86_64")]
         {
             // Every AVX-512 CPU has AVX2; checked anyway, since the vector
             // copies enable it.
-            std::is_x86_feature_detected!("avx2")
-                && std::is_x86_feature_detected!("avx512f")
+            if !std::is_x86_feature_detected!("avx2") {
+                return None;
+            }
+            if std::is_x86_feature_detected!("avx512f")
                 && std::is_x86_feature_detected!("avx512vl")
                 && std::is_x86_feature_detected!("avx512dq")
+            {
+                return Some(Kernel::Avx512);
+            }
+            Some(Kernel::Avx2)
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            false
+            None
         }
+    }
+
+    /// Every block function this CPU can run, the portable one first (for
+    /// tests that compare them all).
+    pub fn kernels() -> Vec<Kernel> {
+        let mut k = vec![Kernel::Portable];
+        #[cfg(target_arch = "x86_64")]
+        match Self::fastest() {
+            Some(Kernel::Avx512) => k.extend([Kernel::Avx2, Kernel::Avx512]),
+            Some(Kernel::Avx2) => k.push(Kernel::Avx2),
+            _ => {}
+        }
+        k
     }
 
     /// The stream with the fastest block function this CPU has.
     pub fn new(rng: &'a mut SearchRng) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if Self::available() {
-            return Self::with_kernel(rng, Kernel::Avx512);
-        }
-        Self::with_kernel(rng, Kernel::Portable)
+        Self::with_kernel(rng, Self::fastest().unwrap_or(Kernel::Portable))
     }
 
     /// The stream with a chosen block function (for tests and benchmarks).
     /// Panics if the CPU lacks it.
     pub fn with_kernel(rng: &'a mut SearchRng, kernel: Kernel) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if kernel == Kernel::Avx512 {
-            assert!(Self::available(), "this CPU has no AVX-512F/VL/DQ");
-        }
+        assert!(
+            Self::kernels().contains(&kernel),
+            "this CPU cannot run the {kernel:?} block function"
+        );
         let seed = rng.get_seed();
         let mut key = [0u32; 8];
         for (k, c) in key.iter_mut().zip(seed.chunks_exact(4)) {
@@ -134,6 +156,11 @@ impl<'a> WideStream<'a> {
         }
         match self.kernel {
             Kernel::Portable => blocks_portable(&self.key, self.nonce, self.block, &mut self.buf),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `with_kernel` checked that the CPU has AVX2.
+            Kernel::Avx2 => unsafe {
+                blocks_avx2(&self.key, self.nonce, self.block, &mut self.buf)
+            },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `with_kernel` checked that the CPU has AVX-512F, VL and DQ.
             Kernel::Avx512 => unsafe {
@@ -178,6 +205,9 @@ impl<'a> WideStream<'a> {
             let (o1, o2) = (&mut u1[j..j + take], &mut u2[j..j + take]);
             match self.kernel {
                 Kernel::Portable => unit_pairs_portable(w, o1, o2),
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `with_kernel` checked AVX2.
+                Kernel::Avx2 => unsafe { unit_pairs_avx2(w, o1, o2) },
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: `with_kernel` checked AVX-512F, VL and DQ.
                 Kernel::Avx512 => unsafe { unit_pairs_avx512(w, o1, o2) },
@@ -227,6 +257,56 @@ unsafe fn unit_pairs_avx512(w: &[u32], o1: &mut [f64], o2: &mut [f64]) {
             let b = _mm256_permute4x64_epi64::<0b11_01_10_00>(_mm256_unpackhi_epi64(x0, x1));
             let fa = _mm256_mul_pd(scale, _mm256_cvtepu64_pd(_mm256_srli_epi64::<11>(a)));
             let fb = _mm256_mul_pd(scale, _mm256_cvtepu64_pd(_mm256_srli_epi64::<11>(b)));
+            _mm256_storeu_pd(o1.as_mut_ptr().add(k), fa);
+            _mm256_storeu_pd(o2.as_mut_ptr().add(k), fb);
+        }
+        k += 4;
+    }
+    unit_pairs_portable(&w[4 * k..], &mut o1[k..n], &mut o2[k..n]);
+}
+
+/// [`unit_pairs_portable`] with AVX2: four pairs per pass. AVX2 has no
+/// conversion from 64-bit integers, so each 53-bit integer `u` is split
+/// into `hi = u >> 32` and the low 32 bits, each put under a magic
+/// exponent (`2^84 + hi 2^32` and `2^52 + lo`, both exact), and
+/// `(2^84 + hi 2^32 - (2^84 + 2^52)) + (2^52 + lo)` is formed: every step
+/// is exact (the operands and the results are integers below 2^85 with at
+/// most 53 significant bits), so the sum is `u` itself, as the portable
+/// conversion gives. The scaling is the same product.
+///
+/// # Safety
+/// The CPU must support AVX2; `w` must hold `4 * min(o1.len(), o2.len())`
+/// words.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn unit_pairs_avx2(w: &[u32], o1: &mut [f64], o2: &mut [f64]) {
+    use std::arch::x86_64::*;
+    const SCALE: f64 = 1.0 / (1u64 << 53) as f64;
+    let n = o1.len().min(o2.len());
+    assert!(w.len() >= 4 * n);
+    let scale = _mm256_set1_pd(SCALE);
+    let magic_lo = _mm256_set1_epi64x(0x4330_0000_0000_0000); // 2^52
+    let magic_hi = _mm256_set1_epi64x(0x4530_0000_0000_0000); // 2^84
+    let magic_both = _mm256_set1_pd(f64::from_bits(0x4530_0000_0010_0000)); // 2^84 + 2^52
+    let to_f64 = |u: __m256i| {
+        let lo = _mm256_blend_epi32::<0b1010_1010>(u, magic_lo);
+        let hi = _mm256_or_si256(_mm256_srli_epi64::<32>(u), magic_hi);
+        let h = _mm256_sub_pd(_mm256_castsi256_pd(hi), magic_both);
+        _mm256_mul_pd(scale, _mm256_add_pd(h, _mm256_castsi256_pd(lo)))
+    };
+    let mut k = 0;
+    while k + 4 <= n {
+        // SAFETY: words 4k..4k + 16 and outputs k..k + 4 are in bounds
+        // (checked by the loop condition and the assert); unaligned access.
+        unsafe {
+            // As u64 lanes: [a_k, b_k, a_k+1, b_k+1], [a_k+2, b_k+2, ...].
+            let x0 = _mm256_loadu_si256(w.as_ptr().add(4 * k) as *const __m256i);
+            let x1 = _mm256_loadu_si256(w.as_ptr().add(4 * k + 8) as *const __m256i);
+            // [a_k, a_k+2, a_k+1, a_k+3], then in order.
+            let a = _mm256_permute4x64_epi64::<0b11_01_10_00>(_mm256_unpacklo_epi64(x0, x1));
+            let b = _mm256_permute4x64_epi64::<0b11_01_10_00>(_mm256_unpackhi_epi64(x0, x1));
+            let fa = to_f64(_mm256_srli_epi64::<11>(a));
+            let fb = to_f64(_mm256_srli_epi64::<11>(b));
             _mm256_storeu_pd(o1.as_mut_ptr().add(k), fa);
             _mm256_storeu_pd(o2.as_mut_ptr().add(k), fb);
         }
@@ -319,6 +399,116 @@ pub fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u
         }
         for ((o, &w), &i) in o.iter_mut().zip(&x).zip(&input) {
             *o = w.wrapping_add(i);
+        }
+    }
+}
+
+/// [`blocks_portable`] with AVX2: each register holds one row of two
+/// blocks (a 128-bit lane per block), four such groups run interleaved
+/// (two passes of eight blocks), the rotations by 16 and 8 are byte
+/// shuffles and those by 12 and 7 two shifts and an or, and each block's
+/// sixteen words are stored in order by exchanging 128-bit lanes.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub unsafe fn blocks_avx2(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
+    use std::arch::x86_64::*;
+    /// Groups of two blocks per pass.
+    const GROUPS: usize = 4;
+    const PASSES: usize = BLOCKS / (2 * GROUPS);
+    let row = |w: &[u32]| {
+        _mm256_broadcastsi128_si256(_mm_set_epi32(
+            w[3] as i32,
+            w[2] as i32,
+            w[1] as i32,
+            w[0] as i32,
+        ))
+    };
+    let a0 = row(&SIGMA);
+    let b0 = row(&key[..4]);
+    let c0 = row(&key[4..]);
+    // Byte orders of the rotations left by 16 and by 8 within each word.
+    let rot16 = _mm256_broadcastsi128_si256(_mm_set_epi8(
+        13, 12, 15, 14, 9, 8, 11, 10, 5, 4, 7, 6, 1, 0, 3, 2,
+    ));
+    let rot8 = _mm256_broadcastsi128_si256(_mm_set_epi8(
+        14, 13, 12, 15, 10, 9, 8, 11, 6, 5, 4, 7, 2, 1, 0, 3,
+    ));
+    let nonce64 = (u64::from(nonce[1]) << 32) | u64::from(nonce[0]);
+    let dst = out.as_mut_ptr() as *mut __m256i;
+    for pass in 0..PASSES {
+        // Row d of group g: per lane j, the 64-bit counter of its block,
+        // then the nonce; the 64-bit adds carry into the high word as the
+        // generator's counter does.
+        let mut d0 = [_mm256_setzero_si256(); GROUPS];
+        for (g, d) in d0.iter_mut().enumerate() {
+            let c = block.wrapping_add((2 * (pass * GROUPS + g)) as u64);
+            *d = _mm256_set_epi64x(
+                nonce64 as i64,
+                c.wrapping_add(1) as i64,
+                nonce64 as i64,
+                c as i64,
+            );
+        }
+        let (mut a, mut b, mut c, mut d) = ([a0; GROUPS], [b0; GROUPS], [c0; GROUPS], d0);
+        macro_rules! qr {
+            () => {
+                for g in 0..GROUPS {
+                    a[g] = _mm256_add_epi32(a[g], b[g]);
+                    d[g] = _mm256_shuffle_epi8(_mm256_xor_si256(d[g], a[g]), rot16);
+                    c[g] = _mm256_add_epi32(c[g], d[g]);
+                    let x = _mm256_xor_si256(b[g], c[g]);
+                    b[g] = _mm256_or_si256(_mm256_slli_epi32::<12>(x), _mm256_srli_epi32::<20>(x));
+                    a[g] = _mm256_add_epi32(a[g], b[g]);
+                    d[g] = _mm256_shuffle_epi8(_mm256_xor_si256(d[g], a[g]), rot8);
+                    c[g] = _mm256_add_epi32(c[g], d[g]);
+                    let x = _mm256_xor_si256(b[g], c[g]);
+                    b[g] = _mm256_or_si256(_mm256_slli_epi32::<7>(x), _mm256_srli_epi32::<25>(x));
+                }
+            };
+        }
+        for _ in 0..DOUBLE_ROUNDS {
+            // Column round, then the diagonal round: rows b, c, d rotated
+            // left by 1, 2, 3 words within each block's lane, and back.
+            qr!();
+            for g in 0..GROUPS {
+                b[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(b[g]);
+                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
+                d[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(d[g]);
+            }
+            qr!();
+            for g in 0..GROUPS {
+                b[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(b[g]);
+                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
+                d[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(d[g]);
+            }
+        }
+        for g in 0..GROUPS {
+            let ra = _mm256_add_epi32(a[g], a0);
+            let rb = _mm256_add_epi32(b[g], b0);
+            let rc = _mm256_add_epi32(c[g], c0);
+            let rd = _mm256_add_epi32(d[g], d0[g]);
+            // Block 2k + j of this pass = lanes j of a, b, c, d.
+            let k = pass * GROUPS + g;
+            // SAFETY: `out` holds BLOCKS = 2 * GROUPS * PASSES blocks of
+            // 64 bytes (two registers each); unaligned stores.
+            unsafe {
+                _mm256_storeu_si256(dst.add(4 * k), _mm256_permute2x128_si256::<0x20>(ra, rb));
+                _mm256_storeu_si256(
+                    dst.add(4 * k + 1),
+                    _mm256_permute2x128_si256::<0x20>(rc, rd),
+                );
+                _mm256_storeu_si256(
+                    dst.add(4 * k + 2),
+                    _mm256_permute2x128_si256::<0x31>(ra, rb),
+                );
+                _mm256_storeu_si256(
+                    dst.add(4 * k + 3),
+                    _mm256_permute2x128_si256::<0x31>(rc, rd),
+                );
+            }
         }
     }
 }
@@ -448,12 +638,7 @@ mod tests {
     }
 
     fn kernels() -> Vec<Kernel> {
-        let mut k = vec![Kernel::Portable];
-        #[cfg(target_arch = "x86_64")]
-        if WideStream::available() {
-            k.push(Kernel::Avx512);
-        }
-        k
+        WideStream::kernels()
     }
 
     #[test]
