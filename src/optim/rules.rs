@@ -35,6 +35,15 @@ pub trait Draws {
             *q = self.uniform01();
         }
     }
+    /// `u1[j] = abs_normal()` then `u2[j] = abs_normal()` for each `j` in
+    /// turn (a source may fill them faster, with the same values).
+    #[inline(always)]
+    fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+            *p = self.abs_normal();
+            *q = self.abs_normal();
+        }
+    }
 }
 
 impl Draws for SearchRng {
@@ -50,7 +59,8 @@ impl Draws for SearchRng {
 }
 
 /// The generator's own words (see [`WideStream`]), so the same draws; the
-/// uniform pairs come from its buffer in one vectorised loop.
+/// uniform pairs come from its buffer in one vectorised loop, and the
+/// normals take rand_distr's fast step inline.
 impl Draws for WideStream<'_> {
     #[inline(always)]
     fn uniform01(&mut self) -> f64 {
@@ -58,12 +68,15 @@ impl Draws for WideStream<'_> {
     }
     #[inline(always)]
     fn abs_normal(&mut self) -> f64 {
-        let z: f64 = self.sample(StandardNormal);
-        z.abs()
+        WideStream::abs_normal(self)
     }
     #[inline(always)]
     fn uniform01_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
         self.unit_f64_pairs(u1, u2);
+    }
+    #[inline(always)]
+    fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        WideStream::abs_normal_pairs(self, u1, u2);
     }
 }
 
@@ -225,12 +238,7 @@ impl Update {
     pub fn draw_factors<D: Draws>(&self, rng: &mut D, u1: &mut [f64], u2: &mut [f64]) {
         match self.factors {
             Factors::Uniform { .. } => rng.uniform01_pairs(u1, u2),
-            Factors::AbsNormal => {
-                for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
-                    *p = rng.abs_normal();
-                    *q = rng.abs_normal();
-                }
-            }
+            Factors::AbsNormal => rng.abs_normal_pairs(u1, u2),
         }
     }
 

@@ -610,12 +610,7 @@ impl SwarmSolver {
     fn step_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
         #[cfg(target_arch = "x86_64")]
         {
-            // Only the uniform factors gain: the Gaussian ones (variant 3,
-            // NEPSO) draw through rand_distr's ziggurat, which the compiler
-            // does not inline into the stream's loop (measured 1 % slower).
-            let uniform = !matches!(self.rule, Rule::Variant3 | Rule::Nepso { .. });
-            if uniform
-                && WideStream::fastest().is_some()
+            if WideStream::fastest().is_some()
                 && std::is_x86_feature_detected!("avx2")
                 && std::is_x86_feature_detected!("fma")
             {

@@ -6,6 +6,7 @@
 use rand::SeedableRng;
 
 mod wide;
+mod ziggurat;
 pub use wide::{Kernel, WideStream};
 
 /// The random number generator used by every solver. ChaCha8 is fast, has a

@@ -22,8 +22,10 @@
 //! portable block function below exists so that tests can check the word
 //! order on any machine.
 
+use super::ziggurat::{self, Layers};
 use super::SearchRng;
-use rand::RngCore;
+use rand::{Rng, RngCore};
+use rand_distr::StandardNormal;
 
 /// Blocks per refill.
 const BLOCKS: usize = 16;
@@ -178,6 +180,47 @@ impl<'a> WideStream<'a> {
         let lo = self.next_u32();
         let hi = self.next_u32();
         (u64::from(hi) << 32) | u64::from(lo)
+    }
+
+    /// `|z|` of a `StandardNormal` draw, as `rng.sample(StandardNormal)`
+    /// gives it: the ziggurat's fast step inline, and
+    /// rand_distr itself from the same word on when that step does not
+    /// accept (about 1 % of draws) or the word straddles a refill.
+    #[inline(always)]
+    pub fn abs_normal(&mut self) -> f64 {
+        self.abs_normal_with(ziggurat::layers())
+    }
+
+    /// [`WideStream::abs_normal`] with the table already at hand.
+    #[inline(always)]
+    fn abs_normal_with(&mut self, layers: &Layers) -> f64 {
+        if self.filled && self.pos + 1 < WORDS {
+            let bits = (u64::from(self.buf[self.pos + 1]) << 32) | u64::from(self.buf[self.pos]);
+            if let Some(x) = layers.fast(bits) {
+                self.pos += 2;
+                return x.abs();
+            }
+        }
+        self.abs_normal_slow()
+    }
+
+    /// rand_distr's whole ziggurat, from the next word on.
+    #[cold]
+    #[inline(never)]
+    fn abs_normal_slow(&mut self) -> f64 {
+        let z: f64 = self.sample(StandardNormal);
+        z.abs()
+    }
+
+    /// `u1[j] = |z|` then `u2[j] = |z|` for each `j`, the same draws as
+    /// [`WideStream::abs_normal`] one after the other.
+    #[inline(always)]
+    pub fn abs_normal_pairs(&mut self, u1: &mut [f64], u2: &mut [f64]) {
+        let layers = ziggurat::layers();
+        for (p, q) in u1.iter_mut().zip(u2.iter_mut()) {
+            *p = self.abs_normal_with(layers);
+            *q = self.abs_normal_with(layers);
+        }
     }
 
     /// `u1[j]` then `u2[j]` for each `j`, as `rng.random::<f64>()` draws
@@ -739,6 +782,34 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn abs_normals_are_rand_distrs() {
+        // Singles and pairs, across refills (a u64 straddling one at odd
+        // word positions) and rand_distr's slow paths (about 1 % of draws).
+        for kernel in kernels() {
+            let mut a = SearchRng::seed_from_u64(31);
+            let mut b = SearchRng::seed_from_u64(31);
+            a.next_u32();
+            b.next_u32();
+            {
+                let mut w = WideStream::with_kernel(&mut b, kernel);
+                for m in [1usize, 7, 300, 2, 1000, 33, 5000] {
+                    let (mut u1, mut u2) = (vec![0.0; m], vec![0.0; m]);
+                    w.abs_normal_pairs(&mut u1, &mut u2);
+                    for j in 0..m {
+                        for got in [u1[j], u2[j]] {
+                            let z: f64 = a.sample(rand_distr::StandardNormal);
+                            assert_eq!(got.to_bits(), z.abs().to_bits(), "{kernel:?} m {m}");
+                        }
+                    }
+                    let z: f64 = a.sample(rand_distr::StandardNormal);
+                    assert_eq!(w.abs_normal().to_bits(), z.abs().to_bits(), "{kernel:?}");
+                }
+            }
+            assert_eq!(a.get_word_pos(), b.get_word_pos(), "{kernel:?}");
         }
     }
 
