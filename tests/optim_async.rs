@@ -161,6 +161,49 @@ fn asynchronous_state_resumes_mid_sweep() {
     assert_eq!(s.cursor, 0);
 }
 
+/// A mid-sweep checkpoint written before particle 0 pre-drew the sweep's
+/// factors (no `factors` in the plan, the generator only past the factors
+/// of the particles already moved) resumes to the same run: the particles
+/// left draw their own, the same numbers. Canonical PSO: every factor is
+/// one `next_u64`, so the old generator position is known exactly.
+#[test]
+fn a_mid_sweep_checkpoint_without_predrawn_factors_resumes_the_same() {
+    let problem = Sphere(Bounds::uniform(4, -5.0, 5.0).unwrap());
+    let o = options(UpdateOrder::Asynchronous);
+    let mut m = MethodConfig::table5(Algorithm::Canonical);
+    m.swarm = 5;
+    m.generations = 6;
+    let solver = build_solver(&m, &o).unwrap();
+    let run = |cut: Option<usize>| {
+        let mut rng = nepso::seed::run_rng(4, "PSO", 1);
+        let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
+        let mut k = 0;
+        while !solver.is_done(&state) {
+            if Some(k) == cut {
+                let InnerState::Swarm(s) = &mut state.inner else {
+                    panic!("a swarm state")
+                };
+                let plan = s.sweep.as_mut().expect("mid-sweep");
+                let f = plan.factors.take().expect("factors pre-drawn");
+                // Two words per factor draw, for the particles not yet moved.
+                let unused = (f.u1.len() + f.u2.len()) / s.n * (s.n - s.cursor);
+                let back = rng.get_word_pos() - 2 * unused as u128;
+                rng.set_word_pos(back);
+            }
+            let xs = solver.ask(&mut state, &mut rng);
+            let e = problem.evaluate_batch(&xs);
+            solver.tell(&mut state, &e, &mut rng);
+            k += 1;
+        }
+        (state, rng.get_word_pos())
+    };
+    let whole = run(None);
+    // Mid-sweep cuts (5 particles per sweep; the first sweep draws nothing).
+    for cut in [6, 8, 12, 19] {
+        assert_eq!(run(Some(cut)), whole, "resumed after ask/tell {cut}");
+    }
+}
+
 /// Paired seeding: run r of every method with the same swarm size and box
 /// starts from the same swarm; another run starts elsewhere. Independent
 /// seeding gives each method its own.

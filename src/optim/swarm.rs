@@ -59,6 +59,23 @@ pub struct SweepPlan {
     pub eq18_active: bool,
     /// The per-swarm e_best of this sweep (box coordinates), if one exists.
     pub ebest: Option<Vec<f64>>,
+    /// Every factor draw of the sweep, drawn at particle 0 right after the
+    /// e_best, when they are the sweep's only draws (see
+    /// [`SwarmSolver::step_one`]). Absent in checkpoints from before they
+    /// were pre-drawn: the particles then draw their own, from where the
+    /// generator was left, which gives the same numbers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub factors: Option<SweepFactors>,
+}
+
+/// The raw factor draws of one asynchronous sweep, particle-major (`u1[j]`
+/// then `u2[j]` in the stream's order, `per` pairs per particle).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SweepFactors {
+    /// The first factor's raw draws.
+    pub u1: Vec<f64>,
+    /// The second factor's raw draws.
+    pub u2: Vec<f64>,
 }
 
 /// Reusable buffers: not part of the search state (never serialised, always
@@ -623,6 +640,18 @@ impl SwarmSolver {
         self.step(s, rng);
     }
 
+    /// [`SwarmSolver::step_one`], at particle 0 (which draws the whole
+    /// sweep's factors) from [`WideStream`] where the CPU has it, as
+    /// [`SwarmSolver::step_dispatch`] does: the same bits, and the same
+    /// generator state after it.
+    fn step_one_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
+        if s.cursor == 0 && WideStream::fastest().is_some() {
+            self.step_one(s, &mut WideStream::new(rng));
+        } else {
+            self.step_one(s, rng);
+        }
+    }
+
     /// [`SwarmSolver::step_drawn_first`] from the generator's own words
     /// sixteen blocks per refill ([`WideStream`]; `rng` moves past them at
     /// the end), compiled for AVX2 so the loops over components run on
@@ -659,10 +688,7 @@ impl SwarmSolver {
             None => false,
         };
         let update = self.update(nepso_k.is_some());
-        let per = match self.options.random_draw {
-            RandomDraw::PerDimension => s.dim,
-            RandomDraw::PerParticle => 1,
-        };
+        let per = self.pairs_per_particle(s);
         let (mut u1, mut u2) = (
             std::mem::take(&mut scratch.u1),
             std::mem::take(&mut scratch.u2),
@@ -686,6 +712,14 @@ impl SwarmSolver {
     /// At particle 0 the sweep's plan is fixed (NEPSO's switch, eq. (18) in
     /// force, and a per-swarm e_best), and kept in the serialised state so
     /// that a checkpoint taken mid-sweep resumes exactly. Pure in `(state, rng)`.
+    ///
+    /// When the factors are the sweep's only draws (as for
+    /// [`SwarmSolver::step_drawn_first`]), particle 0 draws all of them
+    /// after the e_best, in the order the particles would have drawn them,
+    /// into the plan; the later particles draw nothing. Every particle gets
+    /// the same numbers as drawing its own, and the generator ends the
+    /// sweep in the same state (mid-sweep it is further on, and the plan
+    /// holds the rest).
     pub fn step_one<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
         let i = s.cursor;
         let mut scratch = std::mem::take(&mut s.scratch);
@@ -695,11 +729,24 @@ impl SwarmSolver {
             let mut sweep = SweepPlan {
                 eq18_active: nepso_k.is_some(),
                 ebest: None,
+                factors: None,
             };
             if let (Some(k), EBest::PerSwarm) = (nepso_k, self.options.e_best) {
                 if self.draw_ebest(s, k, &mut scratch, rng) {
                     sweep.ebest = Some(scratch.ebest.clone());
                 }
+            }
+            if self.factors_are_the_only_draws() {
+                let per = self.pairs_per_particle(s);
+                let (mut u1, mut u2) = (
+                    std::mem::take(&mut scratch.u1),
+                    std::mem::take(&mut scratch.u2),
+                );
+                u1.resize(s.n * per, 0.0);
+                u2.resize(s.n * per, 0.0);
+                self.update(sweep.eq18_active)
+                    .draw_factors(rng, &mut u1, &mut u2);
+                sweep.factors = Some(SweepFactors { u1, u2 });
             }
             s.sweep = Some(sweep);
         }
@@ -722,8 +769,25 @@ impl SwarmSolver {
             has_ebest = true;
         }
         let ebest = has_ebest.then_some(scratch.ebest.as_slice());
-        self.move_particle(s, i, eq18_active, ebest, &scratch.vmax, None, rng);
+        let factors = s.sweep.as_mut().and_then(|p| p.factors.take());
+        let per = self.pairs_per_particle(s);
+        let drawn = factors.as_ref().map(|f| {
+            let r = i * per..(i + 1) * per;
+            (&f.u1[r.clone()], &f.u2[r])
+        });
+        self.move_particle(s, i, eq18_active, ebest, &scratch.vmax, drawn, rng);
+        if let (Some(p), Some(f)) = (s.sweep.as_mut(), factors) {
+            p.factors = Some(f);
+        }
         s.scratch = scratch;
+    }
+
+    /// Factor pairs per particle: one per component, or one.
+    fn pairs_per_particle(&self, s: &SwarmState) -> usize {
+        match self.options.random_draw {
+            RandomDraw::PerDimension => s.dim,
+            RandomDraw::PerParticle => 1,
+        }
     }
 
     /// Absorb the evaluations of the current positions.
@@ -878,7 +942,7 @@ impl Solver for SwarmSolver {
             UpdateOrder::Asynchronous => {
                 // The first sweep evaluates the initial swarm as it is.
                 if s.asked > 0 {
-                    self.step_one(s, rng);
+                    self.step_one_dispatch(s, rng);
                 }
                 out.clear();
                 out.extend_from_slice(s.position(s.cursor));
@@ -925,7 +989,10 @@ impl Solver for SwarmSolver {
                 if sweep_done {
                     s.cursor = 0;
                     s.asked += 1;
-                    s.sweep = None;
+                    // The factor buffers go back to the scratch, for reuse.
+                    if let Some(f) = s.sweep.take().and_then(|p| p.factors) {
+                        (s.scratch.u1, s.scratch.u2) = (f.u1, f.u2);
+                    }
                 }
             }
         }
