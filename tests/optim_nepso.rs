@@ -248,7 +248,7 @@ fn checkpoint_round_trip_continues_identically() {
 }
 
 #[test]
-fn dispatched_kernel_equals_portable_kernel_bit_for_bit() {
+fn every_kernel_copy_equals_the_portable_one_bit_for_bit() {
     let mut rng = SearchRng::seed_from_u64(21);
     for (dim, cap, n) in [(10, 300, 300), (3, 37, 20), (2, 300, 1000)] {
         let mut repo = Repository::new(dim, cap);
@@ -268,6 +268,10 @@ fn dispatched_kernel_equals_portable_kernel_bit_for_bit() {
             repo.estimate_many_portable(&samples, &q, &base, &mut scratch, &mut b);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&a), bits(&b), "dim {dim}, h {h}");
+            // Every copy this CPU can run, not only the one it dispatches to.
+            for (name, c) in repo.estimate_many_every_copy(&samples, &q, &base) {
+                assert_eq!(bits(&c), bits(&b), "{name}: dim {dim}, h {h}");
+            }
         }
     }
 }
