@@ -689,13 +689,7 @@ impl SwarmSolver {
         };
         let update = self.update(nepso_k.is_some());
         let per = self.pairs_per_particle(s);
-        let (mut u1, mut u2) = (
-            std::mem::take(&mut scratch.u1),
-            std::mem::take(&mut scratch.u2),
-        );
-        u1.resize(s.n * per, 0.0);
-        u2.resize(s.n * per, 0.0);
-        update.draw_factors(rng, &mut u1, &mut u2);
+        let (u1, u2) = self.draw_every_factor(s, update, &mut scratch, rng);
         let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
         for i in 0..s.n {
             let r = i * per..(i + 1) * per;
@@ -737,15 +731,8 @@ impl SwarmSolver {
                 }
             }
             if self.factors_are_the_only_draws() {
-                let per = self.pairs_per_particle(s);
-                let (mut u1, mut u2) = (
-                    std::mem::take(&mut scratch.u1),
-                    std::mem::take(&mut scratch.u2),
-                );
-                u1.resize(s.n * per, 0.0);
-                u2.resize(s.n * per, 0.0);
-                self.update(sweep.eq18_active)
-                    .draw_factors(rng, &mut u1, &mut u2);
+                let update = self.update(sweep.eq18_active);
+                let (u1, u2) = self.draw_every_factor(s, update, &mut scratch, rng);
                 sweep.factors = Some(SweepFactors { u1, u2 });
             }
             s.sweep = Some(sweep);
@@ -780,6 +767,29 @@ impl SwarmSolver {
             p.factors = Some(f);
         }
         s.scratch = scratch;
+    }
+
+    /// Every particle's factor draws for one step or sweep, particle after
+    /// particle, into the scratch's buffers (taken out; the caller gives
+    /// them back). Inlined, so that it is compiled with the caller's target
+    /// features (`step_wide`).
+    #[inline(always)]
+    fn draw_every_factor<D: Draws>(
+        &self,
+        s: &SwarmState,
+        update: Update,
+        scratch: &mut Scratch,
+        rng: &mut D,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let per = self.pairs_per_particle(s);
+        let (mut u1, mut u2) = (
+            std::mem::take(&mut scratch.u1),
+            std::mem::take(&mut scratch.u2),
+        );
+        u1.resize(s.n * per, 0.0);
+        u2.resize(s.n * per, 0.0);
+        update.draw_factors(rng, &mut u1, &mut u2);
+        (u1, u2)
     }
 
     /// Factor pairs per particle: one per component, or one.
