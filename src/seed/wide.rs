@@ -96,16 +96,28 @@ impl<'a> WideStream<'a> {
         }
     }
 
+    /// Whether this CPU can run `kernel` (no allocation: checked at every
+    /// step's stream).
+    fn can_run(kernel: Kernel) -> bool {
+        match kernel {
+            Kernel::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => Self::fastest().is_some(),
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => Self::fastest() == Some(Kernel::Avx512),
+        }
+    }
+
     /// Every block function this CPU can run, the portable one first (for
     /// tests that compare them all).
     pub fn kernels() -> Vec<Kernel> {
         let mut k = vec![Kernel::Portable];
         #[cfg(target_arch = "x86_64")]
-        match Self::fastest() {
-            Some(Kernel::Avx512) => k.extend([Kernel::Avx2, Kernel::Avx512]),
-            Some(Kernel::Avx2) => k.push(Kernel::Avx2),
-            _ => {}
-        }
+        k.extend(
+            [Kernel::Avx2, Kernel::Avx512]
+                .into_iter()
+                .filter(|&c| Self::can_run(c)),
+        );
         k
     }
 
@@ -118,7 +130,7 @@ impl<'a> WideStream<'a> {
     /// Panics if the CPU lacks it.
     pub fn with_kernel(rng: &'a mut SearchRng, kernel: Kernel) -> Self {
         assert!(
-            Self::kernels().contains(&kernel),
+            Self::can_run(kernel),
             "this CPU cannot run the {kernel:?} block function"
         );
         let seed = rng.get_seed();
