@@ -321,3 +321,41 @@ fn empty_repository_gives_no_estimate() {
     repo.estimate_many_portable(&[0.5, 0.5], &[1.0, 1.0], &[], &mut scratch, &mut out);
     assert_eq!(out, [7.0]);
 }
+
+/// The cached per-slot constants of eq. (22) (`prepare_cached`) equal a
+/// fresh `prepare` after every mix of pushes: a few, none, more than the
+/// capacity (the ring wraps, slots are written twice), a refused entry, and
+/// a change of bandwidth.
+#[test]
+fn cached_kernel_constants_equal_fresh_ones() {
+    let (dim, capacity) = (3, 7);
+    let mut repo = Repository::new(dim, capacity);
+    let mut rng = SearchRng::seed_from_u64(11);
+    let mut q = Vec::new();
+    let (mut cached, mut fresh) = (Vec::new(), Vec::new());
+    let mut checks = 0;
+    for (round, pushes) in [1, 3, 0, 2, 9, 5, 7, 14, 1].into_iter().enumerate() {
+        for p in 0..pushes {
+            let x: Vec<f64> = (0..dim).map(|_| rng.random::<f64>()).collect();
+            // One refused entry: it must not count as written.
+            let value = if round == 4 && p == 2 {
+                f64::NAN
+            } else {
+                rng.random()
+            };
+            repo.push(&x, value);
+        }
+        let h = if round < 6 { 0.1 } else { 0.25 };
+        repo.kernel_coefficients(Bandwidth::Fixed, h, &mut q);
+        repo.prepare_cached(&q, &mut cached);
+        repo.prepare(&q, &mut fresh);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&cached),
+            bits(&fresh),
+            "after round {round} ({pushes} pushes)"
+        );
+        checks += 1;
+    }
+    assert_eq!(checks, 9);
+}

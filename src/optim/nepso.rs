@@ -42,6 +42,11 @@ pub struct Repository {
 struct BaseCache {
     q: Vec<f64>,
     base: Vec<f64>,
+    /// How many of the latest pushes (the slots just before `head`) are not
+    /// in `base` yet: they are computed together at the next
+    /// [`Repository::prepare_cached`], vectorised over the slots, instead of
+    /// one dependent chain of adds per push.
+    stale: usize,
 }
 
 impl PartialEq for BaseCache {
@@ -112,14 +117,14 @@ impl Repository {
         }
         self.values[slot] = value;
         if !self.base_cache.q.is_empty() {
-            // The same sum, in the same order, as `prepare` forms per slot.
-            let mut b = 0.0;
-            for (&qd, &c) in self.base_cache.q.iter().zip(x_norm) {
-                b += qd * c * c;
-            }
-            self.base_cache.base[slot] = b;
+            self.base_cache.stale = (self.base_cache.stale + 1).min(self.capacity);
         }
-        self.head = (self.head + 1) % self.capacity;
+        // No division: the head only ever moves by one.
+        self.head = if slot + 1 == self.capacity {
+            0
+        } else {
+            slot + 1
+        };
         if self.len < self.capacity {
             self.len += 1;
         }
@@ -200,8 +205,8 @@ impl Repository {
     }
 
     /// [`Repository::prepare`] from a cache: while `q` stays the same (a
-    /// fixed bandwidth), only the slots written since are recomputed (by
-    /// [`Repository::push`]), so a new generation, or the next particle of
+    /// fixed bandwidth), only the slots [`Repository::push`] wrote since are
+    /// computed, all together, so a new generation, or the next particle of
     /// an asynchronous sweep, does not redo the whole repository. Same bits
     /// as `prepare`.
     pub fn prepare_cached(&mut self, q: &[f64], base: &mut Vec<f64>) {
@@ -212,8 +217,8 @@ impl Repository {
                 .iter()
                 .zip(q)
                 .all(|(a, b)| a.to_bits() == b.to_bits());
+        let cache = &mut self.base_cache;
         if !same {
-            let cache = &mut self.base_cache;
             cache.q.clear();
             cache.q.extend_from_slice(q);
             cache.base.clear();
@@ -224,7 +229,26 @@ impl Repository {
                     *b += qd * c * c;
                 }
             }
+        } else if cache.stale > 0 {
+            // The slots pushed since, as one or two runs of slots (the ring
+            // may wrap): the same sum per slot, in the same order.
+            let first = (self.head + self.capacity - cache.stale) % self.capacity;
+            let runs = if first + cache.stale <= self.capacity {
+                [(first, first + cache.stale), (0, 0)]
+            } else {
+                [(first, self.capacity), (0, self.head)]
+            };
+            for (a, b) in runs {
+                cache.base[a..b].fill(0.0);
+                for (d, &qd) in q.iter().enumerate().take(self.dim) {
+                    let col = &self.coords[d * self.stride + a..d * self.stride + b];
+                    for (bt, &c) in cache.base[a..b].iter_mut().zip(col) {
+                        *bt += qd * c * c;
+                    }
+                }
+            }
         }
+        cache.stale = 0;
         let n = self.len.div_ceil(BLOCK) * BLOCK;
         base.clear();
         base.extend_from_slice(&self.base_cache.base[..n]);
