@@ -8,7 +8,9 @@
 //! ```
 //!
 //! Methods: `canonical`, `nepso` (e_best per swarm), `nepso-particle`
-//! (e_best per particle), `nepso-async` (asynchronous update).
+//! (e_best per particle), `nepso-async` (asynchronous update). A third
+//! argument names another 10-D function (default `griewank-paper`); a cheap
+//! one such as `sphere` leaves mostly the solver's own time to compare.
 
 use nepso::functions::by_name;
 use nepso::optim::config::Algorithm;
@@ -42,7 +44,11 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let problem = by_name("griewank-paper", 10).expect("griewank-paper exists");
+    let function = args.next().unwrap_or_else(|| "griewank-paper".into());
+    let problem = by_name(&function, 10).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2);
+    });
     let solver = build_solver(&MethodConfig::table5(alg), &options).expect("table 5 is valid");
     let mut sum = 0.0;
     let (mut xs, mut evals) = (Vec::new(), Vec::new());

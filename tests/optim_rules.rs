@@ -236,3 +236,48 @@ fn default_clamp_keeps_the_centre_off_the_wall_to_wall_lattice() {
         "the default clamp {f} must not land on the centre"
     );
 }
+
+/// `ring_best` against the rule it documents, written out plainly: itself
+/// first, then offsets -1, +1, -2, +2, ..., a later one only when strictly
+/// better. Values from {0, 1, 2, worst} so that ties are common; every
+/// radius up to past n/2, odd and even n, both directions.
+#[test]
+fn ring_best_follows_its_documented_order_on_ties() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = nepso::seed::SearchRng::seed_from_u64(5);
+    let mut checked = 0;
+    for direction in [Direction::Minimize, Direction::Maximize] {
+        for n in 1..=9 {
+            let solver = SwarmSolver::new(Rule::Canonical { c1: 1.0, c2: 1.0 }, n, 10, no_clamp());
+            let b = Bounds::uniform(1, -1.0, 1.0).unwrap();
+            let mut s = solver.init_swarm(&b, direction, &mut FixedDraws::new(vec![0.5]));
+            for _ in 0..20 {
+                s.pbest_value = (0..n)
+                    .map(|_| match rng.random_range(0..4) {
+                        3 => direction.worst(),
+                        k => k as f64,
+                    })
+                    .collect();
+                for radius in 0..=n {
+                    for i in 0..n {
+                        let mut want = i;
+                        for r in 1..=radius.min(n / 2) {
+                            for j in [(i + n - r) % n, (i + r) % n] {
+                                if direction.better(s.pbest_value[j], s.pbest_value[want]) {
+                                    want = j;
+                                }
+                            }
+                        }
+                        assert_eq!(
+                            s.ring_best(i, radius),
+                            want,
+                            "{direction:?} n {n} r {radius} i {i}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 1000);
+}

@@ -6,7 +6,9 @@
 //! compares every copy with every other one on any CPU: positions,
 //! velocities and the generator's position after each step.
 
-use nepso::optim::options::{BoundHandling, EBest, NepsoRule, RandomDraw, Topology, WhenFull};
+use nepso::optim::options::{
+    BoundHandling, EBest, NepsoRule, RandomDraw, Topology, VelocityClamp, WhenFull,
+};
 use nepso::optim::swarm::{Rule, SwarmSolver, SwarmState};
 use nepso::optim::{Bounds, Direction, SwarmOptions};
 use nepso::seed::{Kernel, SearchRng, WideStream};
@@ -87,10 +89,32 @@ fn every_copy_of_the_step_gives_the_same_bits() {
     for rule in rules {
         for bound in bounds {
             for draw in [RandomDraw::PerDimension, RandomDraw::PerParticle] {
-                for (e_best, nepso_rule, topology) in [
-                    (EBest::PerSwarm, NepsoRule::Eq18, Topology::Ring),
-                    (EBest::PerParticle, NepsoRule::Eq18, Topology::Global),
-                    (EBest::PerSwarm, NepsoRule::Eq17PlusEbest, Topology::Ring),
+                // Without a velocity clamp too: the flat move's other loop.
+                for (e_best, nepso_rule, topology, velocity_clamp) in [
+                    (
+                        EBest::PerSwarm,
+                        NepsoRule::Eq18,
+                        Topology::Ring,
+                        VelocityClamp::Fraction(0.2),
+                    ),
+                    (
+                        EBest::PerParticle,
+                        NepsoRule::Eq18,
+                        Topology::Global,
+                        VelocityClamp::None,
+                    ),
+                    (
+                        EBest::PerSwarm,
+                        NepsoRule::Eq17PlusEbest,
+                        Topology::Ring,
+                        VelocityClamp::None,
+                    ),
+                    (
+                        EBest::PerSwarm,
+                        NepsoRule::Eq18,
+                        Topology::Global,
+                        VelocityClamp::None,
+                    ),
                 ] {
                     let options = SwarmOptions {
                         bounds: bound,
@@ -98,6 +122,7 @@ fn every_copy_of_the_step_gives_the_same_bits() {
                         e_best,
                         nepso_rule,
                         topology,
+                        velocity_clamp,
                         when_full: WhenFull::KeepEq18,
                         ..SwarmOptions::default()
                     };
@@ -111,7 +136,8 @@ fn every_copy_of_the_step_gives_the_same_bits() {
                         let first = got.iter().zip(&reference).position(|(a, b)| a != b);
                         assert!(
                             first.is_none(),
-                            "{rule:?}, {bound:?}, {draw:?}, {e_best:?}, {nepso_rule:?}: {path:?} \
+                            "{rule:?}, {bound:?}, {draw:?}, {e_best:?}, {nepso_rule:?}, \
+                             {velocity_clamp:?}: {path:?} \
                              differs from `step` after step {}",
                             first.unwrap_or(0) + 1
                         );
@@ -121,5 +147,5 @@ fn every_copy_of_the_step_gives_the_same_bits() {
             }
         }
     }
-    assert_eq!(cases, 5 * 4 * 2 * 3);
+    assert_eq!(cases, 5 * 4 * 2 * 4);
 }

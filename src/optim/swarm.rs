@@ -79,9 +79,41 @@ pub struct SweepFactors {
 }
 
 /// Reusable buffers: not part of the search state (never serialised, always
-/// equal), kept only to avoid allocating in every generation.
+/// equal, not cloned), kept only to avoid allocating in every generation.
+/// Boxed, so that a step takes them out of the state and puts them back by
+/// moving a pointer: the asynchronous update does that once per particle,
+/// and moving, resetting and dropping the whole set of buffers there cost
+/// several per cent of a run.
+#[derive(Debug, Default)]
+pub struct Scratch(Option<Box<Buffers>>);
+
+impl Scratch {
+    /// The buffers, taken out (new ones the first time).
+    fn take(&mut self) -> Box<Buffers> {
+        self.0.take().unwrap_or_default()
+    }
+
+    /// Put the buffers back.
+    fn put(&mut self, buffers: Box<Buffers>) {
+        self.0 = Some(buffers);
+    }
+
+    /// The buffers, in place.
+    fn get_mut(&mut self) -> &mut Buffers {
+        self.0.get_or_insert_with(Default::default)
+    }
+}
+
+impl Clone for Scratch {
+    /// A clone starts with its own, empty buffers.
+    fn clone(&self) -> Self {
+        Scratch(None)
+    }
+}
+
+/// The buffers of [`Scratch`].
 #[derive(Debug, Clone, Default)]
-pub struct Scratch {
+pub(crate) struct Buffers {
     pub(crate) kernel: KernelBuffers,
     pub(crate) q: Vec<f64>,
     pub(crate) base: Vec<f64>,
@@ -93,6 +125,67 @@ pub struct Scratch {
     /// A step's raw factor draws, drawn before any particle moves.
     pub(crate) u1: Vec<f64>,
     pub(crate) u2: Vec<f64>,
+    /// The flat swarm's attractor rows and tiled limits.
+    pub(crate) flat: FlatRows,
+}
+
+/// The rows a move of the whole flat swarm reads besides its own
+/// ([`SwarmSolver::move_swarm`]): the attractors, gathered per step, and
+/// the box and velocity limits, one copy per particle.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FlatRows {
+    /// Attractor `a` of every particle (not read when it is the particle's
+    /// own pbest: the pbests are then used in place).
+    a: Vec<f64>,
+    /// Attractor `b` of every particle.
+    b: Vec<f64>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    vmax: Vec<f64>,
+}
+
+impl FlatRows {
+    /// Tile `lower`, `upper` and `vmax` `n` times, unless the tiles already
+    /// hold exactly these rows (the box and the limits of a state never
+    /// change, so this runs once per state). Only this function writes the
+    /// tiles, always `n` copies of one row, so checking the length and the
+    /// first copy is enough.
+    #[inline]
+    fn tile(&mut self, lower: &[f64], upper: &[f64], vmax: &[f64], n: usize) {
+        let same = |tiles: &[f64], row: &[f64]| {
+            tiles.len() == n * row.len()
+                && tiles
+                    .iter()
+                    .zip(row)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        };
+        for (tiles, row) in [
+            (&mut self.lower, lower),
+            (&mut self.upper, upper),
+            (&mut self.vmax, vmax),
+        ] {
+            if !same(tiles, row) {
+                fill_shared(tiles, n, row);
+            }
+        }
+    }
+}
+
+/// `n` copies of `row` into `dst`: the row once, then doubled (a few long
+/// copies instead of `n` short ones).
+fn fill_shared(dst: &mut Vec<f64>, n: usize, row: &[f64]) {
+    let nd = n * row.len();
+    dst.resize(nd, 0.0);
+    if nd == 0 {
+        return;
+    }
+    dst[..row.len()].copy_from_slice(row);
+    let mut len = row.len();
+    while len < nd {
+        let c = len.min(nd - len);
+        dst.copy_within(0..c, len);
+        len += c;
+    }
 }
 
 impl PartialEq for Scratch {
@@ -161,20 +254,31 @@ impl SwarmState {
 
     /// Index of the best personal best in the ring neighbourhood of `i`
     /// (itself first, then offsets -1, +1, -2, +2, ...; earlier wins ties).
+    #[inline]
     pub fn ring_best(&self, i: usize, radius: usize) -> usize {
+        match self.direction {
+            Direction::Minimize => self.ring_best_by(i, radius, |a, b| a < b),
+            Direction::Maximize => self.ring_best_by(i, radius, |a, b| a > b),
+        }
+    }
+
+    /// [`SwarmState::ring_best`] with the direction's strict `better` fixed.
+    /// Written with selects, not branches: which neighbour wins is data,
+    /// and a mispredicted branch per neighbour cost more than the compare.
+    #[inline(always)]
+    fn ring_best_by(&self, i: usize, radius: usize, better: impl Fn(f64, f64) -> bool) -> usize {
         let n = self.n;
-        let mut best = i;
+        let values = &self.pbest_value[..n];
+        let (mut best, mut best_value) = (i, values[i]);
         for r in 1..=radius.min(n / 2) {
             // (i - r) mod n and (i + r) mod n without a division (r <= n / 2).
             let left = if i >= r { i - r } else { i + n - r };
             let right = if i + r < n { i + r } else { i + r - n };
             for j in [left, right] {
-                if self
-                    .direction
-                    .better(self.pbest_value[j], self.pbest_value[best])
-                {
-                    best = j;
-                }
+                let take = better(values[j], best_value);
+                let mask = (take as usize).wrapping_neg();
+                best ^= (best ^ j) & mask;
+                best_value = if take { values[j] } else { best_value };
             }
         }
         best
@@ -436,7 +540,7 @@ impl SwarmSolver {
     /// NEPSO's choice for one sweep over the swarm: its K while eq. (18) is
     /// in force (the kernel coefficients are then ready in `scratch`), `None`
     /// for eq. (17) and for the other rules.
-    fn plan(&self, s: &mut SwarmState, scratch: &mut Scratch) -> Option<usize> {
+    fn plan(&self, s: &mut SwarmState, scratch: &mut Buffers) -> Option<usize> {
         let o = &self.options;
         let mut nepso_k = None;
         if let (Rule::Nepso { k, .. }, Some(repo)) = (self.rule, s.repository.as_mut()) {
@@ -484,7 +588,7 @@ impl SwarmSolver {
         &self,
         s: &SwarmState,
         k: usize,
-        scratch: &mut Scratch,
+        scratch: &mut Buffers,
         rng: &mut D,
     ) -> bool {
         let dim = s.dim;
@@ -535,21 +639,7 @@ impl SwarmSolver {
         // Eq. (18) as printed, or eq. (17) with the e_best term added.
         let eq18 = eq18_active && o.nepso_rule == NepsoRule::Eq18;
         let plus_ebest = eq18_active && o.nepso_rule == NepsoRule::Eq17PlusEbest;
-        // The two attractors of this rule.
-        let g = s.gbest;
-        let (a_idx, b_is_ebest, b_idx) = match self.rule {
-            Rule::Canonical { .. } | Rule::Variant1 { .. } => {
-                let l = match o.topology {
-                    Topology::Ring => s.ring_best(i, o.ring_radius),
-                    Topology::Global => g,
-                };
-                (i, false, l)
-            }
-            Rule::Variant2 { .. } | Rule::Variant3 => (i, false, g),
-            Rule::Nepso { .. } if eq18 && ebest.is_some() => (g, true, 0),
-            // eq. (17) (repository empty, switched, or eq17_plus_ebest).
-            Rule::Nepso { .. } => (i, false, g),
-        };
+        let (a_idx, b_idx) = self.attractors(s, i, eq18, ebest.is_some());
         let SwarmState {
             positions,
             velocities,
@@ -559,9 +649,10 @@ impl SwarmSolver {
             ..
         } = s;
         let a = &pbest[a_idx * dim..(a_idx + 1) * dim];
-        let b = match ebest {
-            Some(e) if b_is_ebest => e,
-            _ => &pbest[b_idx * dim..(b_idx + 1) * dim],
+        let b = match (b_idx, ebest) {
+            (Some(j), _) => &pbest[j * dim..(j + 1) * dim],
+            (None, Some(e)) => e,
+            (None, None) => unreachable!("attractors gives e_best only when there is one"),
         };
         let v = &mut velocities[i * dim..(i + 1) * dim];
         let x = &mut positions[i * dim..(i + 1) * dim];
@@ -590,6 +681,119 @@ impl SwarmSolver {
         }
     }
 
+    /// The two attractors of particle `i` under this rule: the pbest row of
+    /// `a` and that of `b`, or `None` for `b` = e_best (eq. (18) in force and
+    /// an e_best drawn).
+    #[inline(always)]
+    fn attractors(
+        &self,
+        s: &SwarmState,
+        i: usize,
+        eq18: bool,
+        has_ebest: bool,
+    ) -> (usize, Option<usize>) {
+        let g = s.gbest;
+        match self.rule {
+            Rule::Canonical { .. } | Rule::Variant1 { .. } => {
+                let l = match self.options.topology {
+                    Topology::Ring => s.ring_best(i, self.options.ring_radius),
+                    Topology::Global => g,
+                };
+                (i, Some(l))
+            }
+            Rule::Variant2 { .. } | Rule::Variant3 => (i, Some(g)),
+            Rule::Nepso { .. } if eq18 && has_ebest => (g, None),
+            // eq. (17) (repository empty, switched, or eq17_plus_ebest).
+            Rule::Nepso { .. } => (i, Some(g)),
+        }
+    }
+
+    /// Whether [`SwarmSolver::attractors`] gives every particle the same
+    /// `a` and the same `b`: `a` is the gbest under eq. (18) with an e_best
+    /// (otherwise each particle's own pbest), and `b` is shared except for
+    /// a ring's lbest. `tests/swarm_draw_paths.rs` fails if the two disagree.
+    #[inline(always)]
+    fn shared_attractors(&self, eq18: bool, has_ebest: bool) -> (bool, bool) {
+        let a = matches!(self.rule, Rule::Nepso { .. }) && eq18 && has_ebest;
+        let b = !(matches!(self.rule, Rule::Canonical { .. } | Rule::Variant1 { .. })
+            && self.options.topology == Topology::Ring);
+        (a, b)
+    }
+
+    /// Every particle's move of [`SwarmSolver::step_drawn_first`] as one
+    /// pass over the flat swarm, when the factors are drawn per component
+    /// and the bounds clip (Table 5's setting): the attractor rows are
+    /// gathered first, the box and velocity limits tiled once per state, so
+    /// the loops run over all `n * dim` components with no per-particle
+    /// overhead. Each component gets the same operations as in
+    /// [`SwarmSolver::move_particle`], and no particle's move reads another
+    /// one's position or velocity, so the bits are the same. Returns `false`
+    /// (and does nothing) in any other setting.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn move_swarm<D: Draws>(
+        &self,
+        s: &mut SwarmState,
+        eq18_active: bool,
+        ebest: Option<&[f64]>,
+        flat: &mut FlatRows,
+        vmax: &[f64],
+        (u1, u2): (&[f64], &[f64]),
+        rng: &mut D,
+    ) -> bool {
+        let o = &self.options;
+        let update = self.update(eq18_active);
+        let plus_ebest = eq18_active && o.nepso_rule == NepsoRule::Eq17PlusEbest;
+        if update.draw != RandomDraw::PerDimension || o.bounds != BoundHandling::Clip || plus_ebest
+        {
+            return false;
+        }
+        let (n, dim) = (s.n, s.dim);
+        let nd = n * dim;
+        let eq18 = eq18_active && o.nepso_rule == NepsoRule::Eq18;
+        let row = |j: Option<usize>| match (j, ebest) {
+            (Some(j), _) => &s.pbest[j * dim..(j + 1) * dim],
+            (None, Some(e)) => e,
+            (None, None) => unreachable!("attractors gives e_best only when there is one"),
+        };
+        let (a_shared, b_shared) = self.shared_attractors(eq18, ebest.is_some());
+        let (a0, b0) = self.attractors(s, 0, eq18, ebest.is_some());
+        // `a` is otherwise each particle's own pbest, read in place.
+        if a_shared {
+            fill_shared(&mut flat.a, n, row(Some(a0)));
+        }
+        if b_shared {
+            fill_shared(&mut flat.b, n, row(b0));
+        } else {
+            flat.b.resize(nd, 0.0);
+            for i in 0..n {
+                let (_, b_idx) = self.attractors(s, i, eq18, ebest.is_some());
+                flat.b[i * dim..(i + 1) * dim].copy_from_slice(row(b_idx));
+            }
+        }
+        flat.tile(&s.lower, &s.upper, vmax, n);
+        let SwarmState {
+            positions,
+            velocities,
+            pbest,
+            ..
+        } = s;
+        let a = if a_shared { &flat.a[..] } else { &pbest[..nd] };
+        let (v, x) = (&mut velocities[..nd], &mut positions[..nd]);
+        update.apply_drawn(v, x, a, &flat.b, &u1[..nd], &u2[..nd]);
+        let vmax = (!vmax.is_empty()).then_some(&flat.vmax[..]);
+        finish(
+            BoundHandling::Clip,
+            vmax,
+            v,
+            x,
+            &flat.lower,
+            &flat.upper,
+            rng,
+        );
+        true
+    }
+
     /// The per-dimension velocity limits of this solver's clamp for the box
     /// of `s` into `vmax` (left empty without a clamp): the same products
     /// [`clamp_velocity`] forms, computed once per step instead of once per
@@ -605,7 +809,7 @@ impl SwarmSolver {
     /// clamp, move, bounds), all from the bests of the last generation.
     /// Pure in `(state, rng)`.
     pub fn step<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
-        let mut scratch = std::mem::take(&mut s.scratch);
+        let mut scratch = s.scratch.take();
         self.velocity_limits(s, &mut scratch.vmax);
         let nepso_k = self.plan(s, &mut scratch);
         let mut ebest_valid = false;
@@ -619,7 +823,7 @@ impl SwarmSolver {
             let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
             self.move_particle(s, i, nepso_k.is_some(), ebest, &scratch.vmax, None, rng);
         }
-        s.scratch = scratch;
+        s.scratch.put(scratch);
     }
 
     /// [`SwarmSolver::step`] in its fastest copy for this CPU: the same
@@ -645,11 +849,38 @@ impl SwarmSolver {
     /// [`SwarmSolver::step_dispatch`] does: the same bits, and the same
     /// generator state after it.
     fn step_one_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                unsafe { self.step_one_avx2(s, rng) };
+                return;
+            }
+        }
+        self.step_one_any(s, rng);
+    }
+
+    /// [`SwarmSolver::step_one_dispatch`]'s choice of source.
+    #[inline(always)]
+    fn step_one_any(&self, s: &mut SwarmState, rng: &mut SearchRng) {
         if s.cursor == 0 && WideStream::fastest().is_some() {
             self.step_one(s, &mut WideStream::new(rng));
         } else {
             self.step_one(s, rng);
         }
+    }
+
+    /// [`SwarmSolver::step_one_any`] compiled for AVX2, as
+    /// [`SwarmSolver::step_wide`] is: the sweep's normal draws at particle 0
+    /// and each particle's move on 256-bit registers, the same IEEE
+    /// operations in the same order, so the same bits.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn step_one_avx2(&self, s: &mut SwarmState, rng: &mut SearchRng) {
+        self.step_one_any(s, rng);
     }
 
     /// [`SwarmSolver::step_drawn_first`] from the generator's own words
@@ -680,7 +911,7 @@ impl SwarmSolver {
             self.step(s, rng);
             return;
         }
-        let mut scratch = std::mem::take(&mut s.scratch);
+        let mut scratch = s.scratch.take();
         self.velocity_limits(s, &mut scratch.vmax);
         let nepso_k = self.plan(s, &mut scratch);
         let ebest_valid = match nepso_k {
@@ -691,13 +922,17 @@ impl SwarmSolver {
         let per = self.pairs_per_particle(s);
         let (u1, u2) = self.draw_every_factor(s, update, &mut scratch, rng);
         let ebest = ebest_valid.then_some(scratch.ebest.as_slice());
-        for i in 0..s.n {
-            let r = i * per..(i + 1) * per;
-            let drawn = Some((&u1[r.clone()], &u2[r]));
-            self.move_particle(s, i, nepso_k.is_some(), ebest, &scratch.vmax, drawn, rng);
+        let eq18 = nepso_k.is_some();
+        let drawn = (&u1[..], &u2[..]);
+        if !self.move_swarm(s, eq18, ebest, &mut scratch.flat, &scratch.vmax, drawn, rng) {
+            for i in 0..s.n {
+                let r = i * per..(i + 1) * per;
+                let drawn = Some((&u1[r.clone()], &u2[r]));
+                self.move_particle(s, i, eq18, ebest, &scratch.vmax, drawn, rng);
+            }
         }
         (scratch.u1, scratch.u2) = (u1, u2);
-        s.scratch = scratch;
+        s.scratch.put(scratch);
     }
 
     /// One asynchronous move of particle `s.cursor` (`update =
@@ -714,9 +949,10 @@ impl SwarmSolver {
     /// the same numbers as drawing its own, and the generator ends the
     /// sweep in the same state (mid-sweep it is further on, and the plan
     /// holds the rest).
+    #[inline(always)]
     pub fn step_one<D: Draws>(&self, s: &mut SwarmState, rng: &mut D) {
         let i = s.cursor;
-        let mut scratch = std::mem::take(&mut s.scratch);
+        let mut scratch = s.scratch.take();
         self.velocity_limits(s, &mut scratch.vmax);
         if i == 0 {
             let nepso_k = self.plan(s, &mut scratch);
@@ -766,7 +1002,7 @@ impl SwarmSolver {
         if let (Some(p), Some(f)) = (s.sweep.as_mut(), factors) {
             p.factors = Some(f);
         }
-        s.scratch = scratch;
+        s.scratch.put(scratch);
     }
 
     /// Every particle's factor draws for one step or sweep, particle after
@@ -778,7 +1014,7 @@ impl SwarmSolver {
         &self,
         s: &SwarmState,
         update: Update,
-        scratch: &mut Scratch,
+        scratch: &mut Buffers,
         rng: &mut D,
     ) -> (Vec<f64>, Vec<f64>) {
         let per = self.pairs_per_particle(s);
@@ -846,10 +1082,11 @@ impl SwarmSolver {
         }
         if let Some(repo) = s.repository.as_mut() {
             let x = &s.positions[i * dim..(i + 1) * dim];
-            let norm = &mut s.scratch.sample;
-            norm.clear();
-            for ((&xd, &lo), &hi) in x.iter().zip(&s.lower).zip(&s.upper) {
-                norm.push((xd - lo) / (hi - lo));
+            let norm = &mut s.scratch.get_mut().sample;
+            // Sized first, then written: a loop of `push`es does not vectorise.
+            norm.resize(dim, 0.0);
+            for (((n, &xd), &lo), &hi) in norm.iter_mut().zip(x).zip(&s.lower).zip(&s.upper) {
+                *n = (xd - lo) / (hi - lo);
             }
             repo.push(norm, v);
         }
@@ -1001,7 +1238,8 @@ impl Solver for SwarmSolver {
                     s.asked += 1;
                     // The factor buffers go back to the scratch, for reuse.
                     if let Some(f) = s.sweep.take().and_then(|p| p.factors) {
-                        (s.scratch.u1, s.scratch.u2) = (f.u1, f.u2);
+                        let buffers = s.scratch.get_mut();
+                        (buffers.u1, buffers.u2) = (f.u1, f.u2);
                     }
                 }
             }
