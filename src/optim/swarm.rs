@@ -171,6 +171,22 @@ impl FlatRows {
     }
 }
 
+/// The row of an attractor as [`SwarmSolver::attractors`] names it: pbest
+/// row `j`, or the e_best for `None`.
+#[inline(always)]
+fn attractor_row<'a>(
+    pbest: &'a [f64],
+    dim: usize,
+    j: Option<usize>,
+    ebest: Option<&'a [f64]>,
+) -> &'a [f64] {
+    match (j, ebest) {
+        (Some(j), _) => &pbest[j * dim..(j + 1) * dim],
+        (None, Some(e)) => e,
+        (None, None) => unreachable!("attractors gives e_best only when there is one"),
+    }
+}
+
 /// `n` copies of `row` into `dst`: the row once, then doubled (a few long
 /// copies instead of `n` short ones).
 fn fill_shared(dst: &mut Vec<f64>, n: usize, row: &[f64]) {
@@ -649,11 +665,7 @@ impl SwarmSolver {
             ..
         } = s;
         let a = &pbest[a_idx * dim..(a_idx + 1) * dim];
-        let b = match (b_idx, ebest) {
-            (Some(j), _) => &pbest[j * dim..(j + 1) * dim],
-            (None, Some(e)) => e,
-            (None, None) => unreachable!("attractors gives e_best only when there is one"),
-        };
+        let b = attractor_row(pbest, dim, b_idx, ebest);
         let v = &mut velocities[i * dim..(i + 1) * dim];
         let x = &mut positions[i * dim..(i + 1) * dim];
         match drawn {
@@ -751,11 +763,7 @@ impl SwarmSolver {
         let (n, dim) = (s.n, s.dim);
         let nd = n * dim;
         let eq18 = eq18_active && o.nepso_rule == NepsoRule::Eq18;
-        let row = |j: Option<usize>| match (j, ebest) {
-            (Some(j), _) => &s.pbest[j * dim..(j + 1) * dim],
-            (None, Some(e)) => e,
-            (None, None) => unreachable!("attractors gives e_best only when there is one"),
-        };
+        let row = |j: Option<usize>| attractor_row(&s.pbest, dim, j, ebest);
         let (a_shared, b_shared) = self.shared_attractors(eq18, ebest.is_some());
         let (a0, b0) = self.attractors(s, 0, eq18, ebest.is_some());
         // `a` is otherwise each particle's own pbest, read in place.
