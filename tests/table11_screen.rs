@@ -123,7 +123,7 @@ fn screen(dir: &Path, threads: usize) -> (Sweep, Vec<table11::ReadingScore>, Str
         .iter()
         .map(|r| table11::score_reading(r, true).unwrap().unwrap())
         .collect();
-    let csv = table11::table_csv(&scores);
+    let csv = table11::table_csv(&scores, nepso::experiment::sweep::RankBy::Table11Shape);
     (sw, scores, csv)
 }
 
@@ -135,7 +135,8 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
         csv.lines().next().unwrap(),
         "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,\
          max_final,first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,\
-         mannwhitney_p,mcnemar_p,shape,baselines_under_eq27,table11_fit"
+         mannwhitney_p,mcnemar_p,shape,baselines_under_eq27,table11_fit,walk_runs,walk_shape,\
+         fisher_walk_p,table69_fit"
     );
     assert_eq!(csv.lines().count(), 1 + 2 * 5);
     let out = a.path().join("out");

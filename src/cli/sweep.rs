@@ -154,9 +154,11 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
     }
     if args.next_stage {
         use crate::experiment::sweep::table11;
+        // The walk score needs every run's final best replayed.
+        let walk = sw.spec.rank_by == crate::experiment::sweep::RankBy::WalkShape;
         let mut scores = Vec::new();
         for r in &readings {
-            if let Some(s) = table11::score_reading(r, false)? {
+            if let Some(s) = table11::score_reading(r, walk)? {
                 scores.push(s);
             }
         }
@@ -205,7 +207,8 @@ fn write_table11(
         }
     }
     let table = PathBuf::from(format!("{}.csv", out.display()));
-    crate::experiment::store::write_atomic(&table, table11::table_csv(&scores).as_bytes())?;
+    let rank = sw.spec.rank_by;
+    crate::experiment::store::write_atomic(&table, table11::table_csv(&scores, rank).as_bytes())?;
     let power = PathBuf::from(format!("{}-power.csv", out.display()));
     let seeds = sw.spec.runs.unwrap_or(1);
     crate::experiment::store::write_atomic(&power, table11::power_csv(seeds).as_bytes())?;
@@ -216,9 +219,9 @@ fn write_table11(
             "{}: eq. 28 rate per method, best {FIGURE_TOP} readings",
             sw.spec.name.as_deref().unwrap_or("sweep")
         ),
-        &table11::rate_groups(&scores, FIGURE_TOP),
+        &table11::rate_groups(&scores, FIGURE_TOP, rank),
     )?;
-    print!("{}", table11::table_markdown(&scores));
+    print!("{}", table11::table_markdown(&scores, rank));
     eprintln!(
         "{} of {} readings have finished runs -> {}, {} and {}.svg/.png",
         scores.len(),

@@ -3,7 +3,8 @@
 //! that a reading of a sweep and the scenario it describes give the same
 //! numbers.
 
-use super::scenario::Seeding;
+use super::scenario::{Scenario, Seeding};
+use crate::optim::config::effective_options;
 use crate::optim::{MethodConfig, Problem, Solver, SolverState};
 use crate::seed::{init_rng, run_rng, SearchRng};
 
@@ -38,4 +39,25 @@ pub fn start_job(
         }
     };
     (state, rng)
+}
+
+/// Everything the runs of method `method` of `s` depend on, as one string:
+/// the problem (and the robot), the seed block, the run count, the seeding,
+/// the method, and the interpretation options its algorithm reads
+/// ([`effective_options`]). Two cells with the same key give the same
+/// numbers run for run (every run is a pure function of its key and run
+/// index), so sweeps run each key once: an axis only NEPSO reads leaves the
+/// PSOs' key unchanged.
+pub fn job_key(s: &Scenario, method: usize) -> serde_json::Result<String> {
+    let e = &s.experiment;
+    let m = &s.methods[method];
+    serde_json::to_string(&(
+        &s.problem,
+        &s.biped,
+        e.seed,
+        e.runs,
+        e.seeding,
+        m,
+        effective_options(m.algorithm, &s.interpretation),
+    ))
 }

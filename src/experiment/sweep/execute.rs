@@ -11,10 +11,9 @@
 
 use super::expand::{ReadingSpec, Sweep};
 use crate::experiment::scenario::ScenarioError;
-use crate::experiment::seeding::start_job;
+use crate::experiment::seeding::{job_key, start_job};
 use crate::experiment::setup::Experiment;
 use crate::experiment::store;
-use crate::optim::config::effective_options;
 use crate::optim::Direction;
 use anyhow::{Context, Result};
 use rayon::prelude::*;
@@ -139,17 +138,8 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
             }
             let e = &s.experiment;
             let mut per_method = Vec::with_capacity(s.methods.len());
-            for (mi, m) in s.methods.iter().enumerate() {
-                let key = serde_json::to_string(&(
-                    &s.problem,
-                    &s.biped,
-                    e.seed,
-                    e.runs,
-                    e.seeding,
-                    m,
-                    effective_options(m.algorithm, &s.interpretation),
-                ))
-                .context("keying a sweep cell")?;
+            for mi in 0..s.methods.len() {
+                let key = job_key(s, mi).context("keying a sweep cell")?;
                 let j = match keys.get(&key) {
                     Some(&j) => j,
                     None => {

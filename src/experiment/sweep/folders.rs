@@ -49,8 +49,50 @@ pub struct FolderReading {
     pub spec: ReadingSpec,
     /// Its folder.
     pub dir: PathBuf,
-    /// Its scenario, ready to run.
+    /// Its scenario, ready to run: every method of the base, less those
+    /// whose jobs an earlier reading runs (`share_jobs`).
     pub exp: Experiment,
+    /// Every method of the reading, in the base's order, and where its runs
+    /// are (this folder, or the folder of the reading that shares the job).
+    pub methods: Vec<MethodRuns>,
+    /// The paper's value per method label, where the base gives one.
+    pub paper: std::collections::BTreeMap<String, f64>,
+}
+
+/// Where the runs of one method of a reading are.
+#[derive(Debug, Clone)]
+pub struct MethodRuns {
+    /// The method.
+    pub config: crate::optim::MethodConfig,
+    /// The reading that runs it: this one, or (`share_jobs`) the first
+    /// reading of the sweep with the same job.
+    pub owner: String,
+    /// That reading's folder.
+    pub dir: PathBuf,
+    /// That folder's scenario hash.
+    pub hash: String,
+    /// The method's index in that folder's scenario.
+    pub index: usize,
+}
+
+impl MethodRuns {
+    /// The finished run records of this method, in run order.
+    pub fn records(&self, runs: usize) -> Result<Vec<RunRecord>> {
+        let out = OutDir::new(&self.dir);
+        let mut v = Vec::new();
+        for run in 0..runs {
+            let job = crate::experiment::Job {
+                method: self.index,
+                run,
+            };
+            if let Some(rec) = store::load::<RunRecord>(&out.record_path(job))? {
+                if rec.scenario_hash == self.hash {
+                    v.push(rec);
+                }
+            }
+        }
+        Ok(v)
+    }
 }
 
 /// The folder of reading `name` under `out`: `/` in a value becomes `_`.
@@ -77,10 +119,10 @@ pub fn folder_readings(
         }
         .into());
     }
-    let mut readings = sweep.readings()?;
+    let all = sweep.readings()?;
     if let Some(only) = only {
         for name in only {
-            if !readings.iter().any(|r| &r.name == name) {
+            if !all.iter().any(|r| &r.name == name) {
                 return Err(ScenarioError {
                     file: sweep.path.clone(),
                     field: "sweep".into(),
@@ -90,21 +132,125 @@ pub fn folder_readings(
                 .into());
             }
         }
-        readings.retain(|r| only.contains(&r.name));
     }
-    readings
-        .into_iter()
-        .map(|spec| {
-            let dir = reading_dir(out, &spec.name);
-            let mut loaded = sweep.instantiate(&spec, 0)?;
-            if let Some(more) = stored_larger_run_count(&dir, &loaded)? {
-                loaded = with_runs(&loaded, more)?;
+    // The job of every (reading, method), and which reading runs it first:
+    // over every reading of the sweep, so that `only` does not change who
+    // owns a shared job.
+    let mut owners: std::collections::BTreeMap<String, String> = Default::default();
+    let mut built = Vec::new();
+    for spec in all {
+        let dir = reading_dir(out, &spec.name);
+        let mut loaded = sweep.instantiate(&spec, 0)?;
+        if let Some(more) = stored_larger_run_count(&dir, &loaded)? {
+            loaded = with_runs(&loaded, more)?;
+        }
+        let mut own = Vec::new();
+        let mut methods = Vec::new();
+        for (mi, m) in loaded.scenario.methods.iter().enumerate() {
+            let key = crate::experiment::seeding::job_key(&loaded.scenario, mi)
+                .context("keying a sweep job")?;
+            let owner = match owners.get(&key) {
+                Some(o) if sweep.spec.share_jobs => o.clone(),
+                _ => {
+                    owners.entry(key).or_insert_with(|| spec.name.clone());
+                    own.push(m.name.clone());
+                    spec.name.clone()
+                }
+            };
+            methods.push((m.clone(), owner));
+        }
+        if own.is_empty() {
+            return Err(ScenarioError {
+                file: sweep.path.clone(),
+                field: "sweep".into(),
+                line: None,
+                message: format!(
+                    "reading `{}` runs exactly the jobs of earlier readings (every method's \
+                     job is shared); list each reading once",
+                    spec.name
+                ),
             }
-            let exp = Experiment::build(loaded)?;
-            adopt_other_run_count(&dir, &exp)?;
-            Ok(FolderReading { dir, spec, exp })
+            .into());
+        }
+        let paper = loaded
+            .scenario
+            .paper
+            .iter()
+            .flat_map(|p| p.values.iter())
+            .filter_map(|(k, v)| v.value.map(|x| (k.clone(), x)))
+            .collect();
+        if own.len() < methods.len() {
+            loaded = keep_methods(&loaded, &own)?;
+        }
+        built.push((spec, dir, loaded, methods, paper));
+    }
+    // Each reading's own experiment, then where each method's runs are.
+    let mut exps: Vec<(ReadingSpec, PathBuf, Experiment)> = Vec::new();
+    let mut rest = Vec::new();
+    for (spec, dir, loaded, methods, paper) in built {
+        let exp = Experiment::build(loaded)?;
+        exps.push((spec, dir, exp));
+        rest.push((methods, paper));
+    }
+    let locate = |owner: &str, name: &str| -> Option<MethodRuns> {
+        let (_, dir, exp) = exps.iter().find(|(s, _, _)| s.name == owner)?;
+        let index = exp.scenario().methods.iter().position(|m| m.name == name)?;
+        Some(MethodRuns {
+            config: exp.scenario().methods[index].clone(),
+            owner: owner.to_string(),
+            dir: dir.clone(),
+            hash: exp.hash.clone(),
+            index,
         })
-        .collect()
+    };
+    let mut located = Vec::with_capacity(exps.len());
+    for (methods, _) in &rest {
+        let v: Vec<MethodRuns> = methods
+            .iter()
+            .map(|(m, owner)| {
+                locate(owner, &m.name).expect("every owner is a reading of the sweep")
+            })
+            .collect();
+        located.push(v);
+    }
+    let mut readings_out = Vec::new();
+    for (((spec, dir, exp), (_, paper)), methods) in exps.into_iter().zip(rest).zip(located) {
+        if only.is_some_and(|o| !o.contains(&spec.name)) {
+            continue;
+        }
+        adopt_other_run_count(&dir, &exp)?;
+        readings_out.push(FolderReading {
+            spec,
+            dir,
+            exp,
+            methods,
+            paper,
+        });
+    }
+    Ok(readings_out)
+}
+
+/// `loaded` with only the methods named in `keep` (and their paper values).
+fn keep_methods(loaded: &LoadedScenario, keep: &[String]) -> Result<LoadedScenario> {
+    let mut t: toml::Table = toml::from_str(&loaded.text)?;
+    if let Some(toml::Value::Array(ms)) = t.get_mut("methods") {
+        ms.retain(|m| {
+            m.get("name")
+                .and_then(|n| n.as_str())
+                .is_some_and(|n| keep.iter().any(|k| k == n))
+        });
+    }
+    if let Some(vals) = t
+        .get_mut("paper")
+        .and_then(|p| p.get_mut("values"))
+        .and_then(|v| v.as_table_mut())
+    {
+        vals.retain(|k, _| keep.iter().any(|n| n == k));
+    }
+    Ok(LoadedScenario::from_text(
+        &loaded.path,
+        toml::to_string(&t)?,
+    )?)
 }
 
 /// The run count of a reading's folder when it holds this scenario with

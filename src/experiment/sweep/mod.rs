@@ -40,5 +40,6 @@ pub use execute::{run_one, run_sweep, BaseInfo, SweepOptions, SweepResults};
 pub use expand::{expand_file, value_text, Reading, ReadingSpec, Sweep, MAX_READINGS};
 pub use folders::{
     estimate, folder_readings, run_folders, Estimate, FolderOptions, FolderOutcome, FolderReading,
+    MethodRuns,
 };
-pub use spec::{Claim, SweepMode, SweepSection};
+pub use spec::{Claim, RankBy, SweepMode, SweepSection};

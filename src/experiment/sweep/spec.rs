@@ -117,6 +117,47 @@ pub struct SweepSection {
     /// runs take minutes (the biped). One base only. Default false.
     #[serde(default)]
     pub folders: bool,
+    /// Folder sweeps: run each job once. A method whose job in a reading is
+    /// the job of an earlier reading (the same problem, seeds, method and
+    /// the options its algorithm reads; an axis only NEPSO reads leaves the
+    /// PSOs' jobs unchanged) is left out of the reading's folder, and the
+    /// score takes its runs from the folder of the first reading that has
+    /// it. Default false (every reading runs every method).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub share_jobs: bool,
+    /// Folder sweeps: how the score table ranks readings; default
+    /// `table11_shape` (issue 14's ranking).
+    #[serde(default, skip_serializing_if = "RankBy::is_default")]
+    pub rank_by: RankBy,
+    /// Folder sweeps: the Tables 6–9 fit of every reading. The named sweep
+    /// file (bases, seed block, runs) is run in memory with this sweep's
+    /// readings as its cases (their `biped.` overrides left out), and its
+    /// fit appears as `table69_fit` beside each reading's robot score.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table69: Option<String>,
+}
+
+/// How a folder sweep's score table ranks its readings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum RankBy {
+    /// Issue 14: `shape`, then `baselines_under_eq27`, then `table11_fit`.
+    #[default]
+    Table11Shape,
+    /// Issue 24: `walk_shape`, then `shape`, then NEPSO's median walk
+    /// distance (torso_x + S_max of its runs' final bests), then
+    /// `table11_fit`.
+    WalkShape,
+}
+
+impl RankBy {
+    fn is_default(&self) -> bool {
+        *self == RankBy::Table11Shape
+    }
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn yes() -> bool {

@@ -20,7 +20,8 @@
 //! (the seeds being paired) the exact McNemar test of the eq. 28 outcomes
 //! seed by seed.
 
-use super::folders::{finished_records, FolderReading};
+use super::folders::FolderReading;
+use super::spec::RankBy;
 use crate::experiment::store::RunRecord;
 use crate::optim::{Algorithm, Profile};
 use crate::stats::{
@@ -44,6 +45,9 @@ pub struct RunEnd {
     pub eq28: bool,
     /// The first generation whose best-so-far was in eq. 28, if any.
     pub first_eq28: Option<usize>,
+    /// torso_x and S_max of the final best, replayed (when the score
+    /// replays the runs).
+    pub gait: Option<(f64, f64)>,
 }
 
 impl RunEnd {
@@ -58,9 +62,21 @@ impl RunEnd {
                 .iter()
                 .find(|c| eq28(c.branch.as_deref()))
                 .map(|c| c.generation),
+            gait: None,
         }
     }
+    /// Whether the final best walks: in eq. 28, with torso_x + S_max at
+    /// least [`WALK_METRES`] (unknown without a replay: false).
+    pub fn walks(&self) -> bool {
+        self.eq28 && self.gait.is_some_and(|(x, s)| x + s >= WALK_METRES)
+    }
 }
+
+/// A run *walks* when its final best is in eq. 28 with torso_x + S_max of
+/// at least this many metres in T_pre (issue 24's score, fixed before the
+/// runs in docs/study-cpg.md): Table 11's 47.9 = C_add + 20 (torso_x +
+/// S_max) needs about 1.4 m, a stander about 0.
+pub const WALK_METRES: f64 = 1.0;
 
 /// One method of one reading.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,6 +102,28 @@ impl MethodScore {
     /// Fraction of runs in eq. 28 (NaN without runs).
     pub fn eq28_rate(&self) -> f64 {
         self.eq28_runs() as f64 / self.runs.len() as f64
+    }
+    /// Runs that walk ([`RunEnd::walks`]).
+    pub fn walk_runs(&self) -> usize {
+        self.runs.iter().filter(|r| r.walks()).count()
+    }
+    /// Fraction of runs that walk (NaN without runs).
+    pub fn walk_rate(&self) -> f64 {
+        self.walk_runs() as f64 / self.runs.len() as f64
+    }
+    /// The median of torso_x + S_max over the runs' final bests (NaN
+    /// without replays).
+    pub fn median_walk_distance(&self) -> f64 {
+        let d: Vec<f64> = self
+            .runs
+            .iter()
+            .filter_map(|r| r.gait.map(|(x, s)| x + s))
+            .collect();
+        if d.is_empty() {
+            f64::NAN
+        } else {
+            Describe::of(&d).median
+        }
     }
     /// The final values.
     pub fn finals(&self) -> Vec<f64> {
@@ -130,6 +168,8 @@ pub struct ReadingScore {
     pub profile: String,
     /// Its methods, in scenario order.
     pub methods: Vec<MethodScore>,
+    /// Its Tables 6–9 fit (`[sweep] table69`), when computed.
+    pub table69_fit: Option<f64>,
 }
 
 impl ReadingScore {
@@ -152,6 +192,36 @@ impl ReadingScore {
             .map(MethodScore::eq28_rate)
             .fold(f64::NEG_INFINITY, f64::max);
         n.eq28_rate() - best_other
+    }
+    /// NEPSO's walk rate minus the largest other one.
+    pub fn walk_shape(&self) -> f64 {
+        let Some(n) = self.nepso() else {
+            return f64::NAN;
+        };
+        let best_other = self
+            .methods
+            .iter()
+            .filter(|m| !m.is_nepso)
+            .map(MethodScore::walk_rate)
+            .fold(f64::NEG_INFINITY, f64::max);
+        n.walk_rate() - best_other
+    }
+    /// Fisher's one-sided p of NEPSO's walk count against `m`'s.
+    pub fn fisher_walk_p(&self, m: &MethodScore) -> Option<f64> {
+        let n = self.nepso()?;
+        (!m.is_nepso && !m.runs.is_empty()).then(|| {
+            fisher_exact_greater(
+                n.walk_runs() as u64,
+                n.runs.len() as u64,
+                m.walk_runs() as u64,
+                m.runs.len() as u64,
+            )
+        })
+    }
+    /// NEPSO's median walk distance (NaN without NEPSO or replays).
+    pub fn nepso_walk_distance(&self) -> f64 {
+        self.nepso()
+            .map_or(f64::NAN, MethodScore::median_walk_distance)
     }
     /// How many of the other methods have their median run(s) in eq. 27.
     pub fn baselines_under_eq27(&self) -> usize {
@@ -207,71 +277,85 @@ impl ReadingScore {
     }
 }
 
-/// Order readings: shape, then baselines_under_eq27 (higher first), then
-/// table11_fit (lower first), then name. Returns indices into `scores`.
-pub fn ranking(scores: &[ReadingScore]) -> Vec<usize> {
+/// Order readings by `rank` ([`RankBy`]; NaN last among the higher-first
+/// keys), then by name. Returns indices into `scores`.
+pub fn ranking(scores: &[ReadingScore], rank: RankBy) -> Vec<usize> {
+    // Higher first, NaN (no replay) last.
+    let desc = |a: f64, b: f64| {
+        let key = |v: f64| if v.is_nan() { f64::NEG_INFINITY } else { v };
+        key(b).total_cmp(&key(a))
+    };
     let mut order: Vec<usize> = (0..scores.len()).collect();
     order.sort_by(|&a, &b| {
         let (x, y) = (&scores[a], &scores[b]);
-        y.shape()
-            .total_cmp(&x.shape())
-            .then(y.baselines_under_eq27().cmp(&x.baselines_under_eq27()))
-            .then(x.table11_fit().total_cmp(&y.table11_fit()))
-            .then(x.reading.cmp(&y.reading))
+        let by_shape = || {
+            y.shape()
+                .total_cmp(&x.shape())
+                .then(y.baselines_under_eq27().cmp(&x.baselines_under_eq27()))
+                .then(x.table11_fit().total_cmp(&y.table11_fit()))
+        };
+        let first = match rank {
+            RankBy::Table11Shape => by_shape(),
+            RankBy::WalkShape => desc(x.walk_shape(), y.walk_shape())
+                .then(y.shape().total_cmp(&x.shape()))
+                .then(desc(x.nepso_walk_distance(), y.nepso_walk_distance()))
+                .then(x.table11_fit().total_cmp(&y.table11_fit())),
+        };
+        first.then(x.reading.cmp(&y.reading))
     });
     order
 }
 
-/// The score of a reading from its folder: the runs finished for every
-/// method; with `replay`, the best gait of each method is replayed for its
-/// torso_x and S_max (one episode per method). `None` before any run of
-/// every method has finished.
+/// The score of a reading from its folders (its own, and those of the
+/// readings that share its jobs): the runs finished for every method; with
+/// `replay`, every run's final best is replayed for its torso_x and S_max
+/// (one episode per run; the walk columns need them). `None` before any run
+/// of every method has finished.
 pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingScore>> {
     let s = r.exp.scenario();
-    let records = finished_records(r)?;
-    let n_methods = s.methods.len();
+    let n_runs = s.experiment.runs;
+    let mut records = Vec::with_capacity(r.methods.len());
+    for m in &r.methods {
+        records.push(m.records(n_runs)?);
+    }
     // The runs every method has finished.
-    let runs: BTreeSet<usize> = (0..s.experiment.runs)
-        .filter(|&run| {
-            (0..n_methods).all(|m| {
-                records
-                    .iter()
-                    .any(|rec| rec.method_index == m && rec.run == run)
-            })
-        })
+    let runs: BTreeSet<usize> = (0..n_runs)
+        .filter(|&run| records.iter().all(|recs| recs.iter().any(|x| x.run == run)))
         .collect();
     if runs.is_empty() {
         return Ok(None);
     }
-    let paper = |label: &str| {
-        s.paper
-            .as_ref()
-            .and_then(|p| p.values.get(label))
-            .and_then(|v| v.value)
-    };
-    let mut methods = Vec::with_capacity(n_methods);
-    for (mi, m) in s.methods.iter().enumerate() {
-        let mut recs: Vec<&RunRecord> = records
-            .iter()
-            .filter(|rec| rec.method_index == mi && runs.contains(&rec.run))
-            .collect();
+    let biped = if replay { r.exp.problem.biped() } else { None };
+    let mut methods = Vec::with_capacity(r.methods.len());
+    for (m, recs) in r.methods.iter().zip(&records) {
         // Run order, the same for every method: runs[i] of two methods
         // started from the same seed (the McNemar test pairs them).
-        recs.sort_by_key(|rec| rec.run);
-        let best_gait = match (replay, r.exp.problem.biped()) {
-            (true, Some(b)) => recs
-                .iter()
-                .filter_map(|rec| rec.best.as_ref())
-                .max_by(|a, b| a.evaluation.value.total_cmp(&b.evaluation.value))
-                .and_then(|best| b.nominal_outcome(&best.position).measurements)
-                .map(|ms| (ms.torso_x, ms.s_max)),
-            _ => None,
-        };
+        let recs: Vec<&RunRecord> = recs.iter().filter(|x| runs.contains(&x.run)).collect();
+        let ends: Vec<RunEnd> = recs
+            .iter()
+            .map(|rec| {
+                let mut end = RunEnd::of(rec);
+                if let (Some(b), Some(best)) = (biped, rec.best.as_ref()) {
+                    end.gait = b
+                        .nominal_outcome(&best.position)
+                        .measurements
+                        .map(|ms| (ms.torso_x, ms.s_max));
+                }
+                end
+            })
+            .collect();
+        // The best run's gait: the last of equal maxima, as `max_by` picks.
+        let best_gait = recs
+            .iter()
+            .zip(&ends)
+            .filter(|(rec, _)| rec.best.is_some())
+            .max_by(|a, b| a.1.value.total_cmp(&b.1.value))
+            .and_then(|(_, e)| e.gait);
         methods.push(MethodScore {
-            method: m.name.clone(),
-            is_nepso: m.algorithm == Algorithm::Nepso,
-            runs: recs.iter().map(|rec| RunEnd::of(rec)).collect(),
-            paper: paper(&m.name),
+            method: m.config.name.clone(),
+            is_nepso: m.config.algorithm == Algorithm::Nepso,
+            runs: ends,
+            paper: r.paper.get(&m.config.name).copied(),
             best_gait,
         });
     }
@@ -288,6 +372,7 @@ pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingSc
         fields,
         profile: profile.to_string(),
         methods,
+        table69_fit: None,
     }))
 }
 
@@ -312,20 +397,21 @@ fn field(s: &str) -> String {
 }
 
 /// The score table: one row per (reading, method), readings in rank order.
-pub fn table_csv(scores: &[ReadingScore]) -> String {
+pub fn table_csv(scores: &[ReadingScore], rank: RankBy) -> String {
     let mut s = String::from(
         "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,max_final,\
          first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,mannwhitney_p,\
-         mcnemar_p,shape,baselines_under_eq27,table11_fit\n",
+         mcnemar_p,shape,baselines_under_eq27,table11_fit,walk_runs,walk_shape,fisher_walk_p,\
+         table69_fit\n",
     );
-    for (rank, &i) in ranking(scores).iter().enumerate() {
+    for (place, &i) in ranking(scores, rank).iter().enumerate() {
         let r = &scores[i];
         for m in &r.methods {
             let d = Describe::of(&m.finals());
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                rank + 1,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                place + 1,
                 field(&r.reading),
                 field(&r.fields),
                 r.profile,
@@ -346,6 +432,10 @@ pub fn table_csv(scores: &[ReadingScore]) -> String {
                 num(r.shape()),
                 r.baselines_under_eq27(),
                 num(r.table11_fit()),
+                m.walk_runs(),
+                num(r.walk_shape()),
+                opt(r.fisher_walk_p(m)),
+                opt(r.table69_fit),
             );
         }
     }
@@ -355,7 +445,11 @@ pub fn table_csv(scores: &[ReadingScore]) -> String {
 /// The Table 11 figure's groups: the paper's row (each method's Table 11
 /// value read as one run: in eq. 28 when it is above C_add = 20, which
 /// only NEPSO's 47.92 is), then the `top` best readings in rank order.
-pub fn rate_groups(scores: &[ReadingScore], top: usize) -> Vec<crate::plot::RateGroup> {
+pub fn rate_groups(
+    scores: &[ReadingScore],
+    top: usize,
+    rank: RankBy,
+) -> Vec<crate::plot::RateGroup> {
     let mut groups = Vec::new();
     if let Some(first) = scores.first() {
         groups.push(crate::plot::RateGroup {
@@ -370,7 +464,7 @@ pub fn rate_groups(scores: &[ReadingScore], top: usize) -> Vec<crate::plot::Rate
                 .collect(),
         });
     }
-    for &i in ranking(scores).iter().take(top) {
+    for &i in ranking(scores, rank).iter().take(top) {
         let r = &scores[i];
         groups.push(crate::plot::RateGroup {
             label: format!("{} ({} seeds)", r.reading, r.seeds()),
@@ -389,40 +483,91 @@ pub fn rate_groups(scores: &[ReadingScore], top: usize) -> Vec<crate::plot::Rate
 pub const PAPER_EQ28_ABOVE: f64 = 20.0;
 
 /// The readings in rank order as a Markdown table: eq. 28 counts per
-/// method (NEPSO first), medians, and the three scores.
-pub fn table_markdown(scores: &[ReadingScore]) -> String {
+/// method, medians, and the scores of `rank` (with `walk_shape`: the walk
+/// counts too, and the Tables 6–9 fit, marked when at most
+/// [`TABLE69_FIT_MARK`]).
+pub fn table_markdown(scores: &[ReadingScore], rank: RankBy) -> String {
     let mut s = String::new();
     let Some(first) = scores.first() else {
         return s;
     };
+    let walk = rank == RankBy::WalkShape;
     let labels: Vec<&str> = first.methods.iter().map(|m| m.method.as_str()).collect();
     let _ = write!(s, "| rank | reading | seeds |");
     for l in &labels {
-        let _ = write!(s, " {l}: eq. 28, median |");
+        if walk {
+            let _ = write!(s, " {l}: eq. 28, walks, median |");
+        } else {
+            let _ = write!(s, " {l}: eq. 28, median |");
+        }
     }
-    let _ = writeln!(s, " shape | PSOs under eq. 27 | table11_fit |");
+    let tail = if walk {
+        " walk_shape | shape | NEPSO median torso_x + S_max (m) | Tables 6–9 fit |"
+    } else {
+        " shape | PSOs under eq. 27 | table11_fit |"
+    };
+    let _ = writeln!(s, "{tail}");
     let _ = write!(s, "|---|---|---|");
     for _ in &labels {
         let _ = write!(s, "---|");
     }
-    let _ = writeln!(s, "---|---|---|");
-    for (rank, &i) in ranking(scores).iter().enumerate() {
+    let _ = writeln!(
+        s,
+        "{}",
+        if walk {
+            "---|---|---|---|"
+        } else {
+            "---|---|---|"
+        }
+    );
+    for (place, &i) in ranking(scores, rank).iter().enumerate() {
         let r = &scores[i];
-        let _ = write!(s, "| {} | {} | {} |", rank + 1, r.reading, r.seeds());
+        let _ = write!(s, "| {} | {} | {} |", place + 1, r.reading, r.seeds());
         for m in &r.methods {
             let d = Describe::of(&m.finals());
-            let _ = write!(s, " {}/{}, {:.2} |", m.eq28_runs(), m.runs.len(), d.median);
+            let n = m.runs.len();
+            if walk {
+                let _ = write!(
+                    s,
+                    " {}/{n}, {}/{n}, {:.2} |",
+                    m.eq28_runs(),
+                    m.walk_runs(),
+                    d.median
+                );
+            } else {
+                let _ = write!(s, " {}/{n}, {:.2} |", m.eq28_runs(), d.median);
+            }
         }
-        let _ = writeln!(
-            s,
-            " {:+.2} | {} | {:.3} |",
-            r.shape(),
-            r.baselines_under_eq27(),
-            r.table11_fit()
-        );
+        if walk {
+            let fit = match r.table69_fit {
+                Some(f) if f <= TABLE69_FIT_MARK => format!("**{f:.3}** ✓"),
+                Some(f) => format!("{f:.3}"),
+                None => "–".into(),
+            };
+            let _ = writeln!(
+                s,
+                " {:+.2} | {:+.2} | {:.2} | {fit} |",
+                r.walk_shape(),
+                r.shape(),
+                r.nepso_walk_distance()
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                " {:+.2} | {} | {:.3} |",
+                r.shape(),
+                r.baselines_under_eq27(),
+                r.table11_fit()
+            );
+        }
     }
     s
 }
+
+/// Readings whose Tables 6–9 fit is at most this are marked in the walk
+/// screen's table (issue 24; the paper-fit profile fits to 0.293 on its
+/// confirmation block): "one NEPSO for the whole paper".
+pub const TABLE69_FIT_MARK: f64 = 0.35;
 
 /// Whether a reading is one of the screen's first stage: neither a
 /// paper-fit copy (`NAME@paper-fit`) nor a combination (`A+B`).
@@ -462,7 +607,7 @@ pub fn next_stage_cases(
     top: usize,
     pairs: usize,
 ) -> String {
-    let ranked: Vec<&ReadingScore> = ranking(scores)
+    let ranked: Vec<&ReadingScore> = ranking(scores, RankBy::Table11Shape)
         .into_iter()
         .map(|i| &scores[i])
         .filter(|s| is_single(&s.reading))
@@ -542,6 +687,7 @@ mod tests {
             value,
             eq28,
             first_eq28: eq28.then_some(7),
+            gait: None,
         }
     }
 
@@ -567,6 +713,7 @@ mod tests {
                 method("V3", false, vec![run(5.0, false), run(6.0, false)], 6.0),
                 method("N", true, vec![run(30.0, true), run(50.0, true)], 40.0),
             ],
+            table69_fit: None,
         }
     }
 
@@ -626,8 +773,8 @@ mod tests {
         c.methods[0].runs = vec![run(3.0, false), run(4.0, false)];
         let scores = vec![a, b, c];
         // c has shape 1 (no PSO reached eq. 28) and is first.
-        assert_eq!(ranking(&scores), vec![2, 0, 1]);
-        let csv = table_csv(&scores);
+        assert_eq!(ranking(&scores, RankBy::Table11Shape), vec![2, 0, 1]);
+        let csv = table_csv(&scores, RankBy::Table11Shape);
         let first_row = csv.lines().nth(1).unwrap();
         assert!(first_row.starts_with("1,c,biped.control.kv=1,literal,C,2,0,"));
         assert_eq!(csv.lines().count(), 1 + 3 * 3);
