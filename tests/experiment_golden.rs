@@ -38,6 +38,7 @@ fn run(scenario: &str, out: &Path, threads: usize) {
         quiet: true,
         timing: true, // the scenario's `timing = false` must win
         generation_delay: None,
+        trace: false,
         checkpoint_interval: Default::default(),
     };
     let outcome = experiment::run(&exp, &opts).unwrap();

@@ -119,6 +119,7 @@ fn opts(out: &Path, threads: usize, selection: Selection, resume: bool) -> RunOp
         quiet: true,
         timing: false,
         generation_delay: None,
+        trace: false,
         checkpoint_interval: Default::default(),
     }
 }

@@ -257,6 +257,7 @@ fn golden_tiny_sweep() {
         quiet: true,
         timing: false,
         generation_delay: None,
+        trace: false,
         checkpoint_interval: Default::default(),
     };
     let nepso::experiment::RunOutcome::Complete(summary) =

@@ -159,6 +159,7 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
                 timing: false,
                 checkpoint_interval: Default::default(),
                 generation_delay: None,
+                trace: false,
             },
         )
         .unwrap();

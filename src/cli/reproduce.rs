@@ -77,6 +77,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
             quiet: args.quiet,
             timing: !args.no_timing,
             generation_delay: None,
+            trace: false,
             checkpoint_interval: Duration::from_secs_f64(args.checkpoint_secs),
         };
         eprintln!("== {} -> {}", file.display(), opts.out.display());

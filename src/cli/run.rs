@@ -46,6 +46,14 @@ pub struct RunArgs {
     /// number), so that summary.csv is byte-stable.
     #[arg(long)]
     pub no_timing: bool,
+    /// Also trace the swarm's internals per generation into `trace.csv`
+    /// and `trace.svg/.png`: the fraction of each generation in eq. 28 and
+    /// moving (biped), the swarm's diversity, and NEPSO's e_best (its
+    /// distances to gbest and to the nearest repository entry, its kernel
+    /// estimate and its true value, evaluated outside the search). Changes
+    /// no other output; costs one extra evaluation per NEPSO generation.
+    #[arg(long)]
+    pub trace: bool,
     /// Test hook: sleep this many milliseconds after every generation.
     #[arg(long, hide = true)]
     pub generation_delay_ms: Option<u64>,
@@ -71,6 +79,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         quiet: args.quiet,
         timing: !args.no_timing,
         generation_delay: args.generation_delay_ms.map(Duration::from_millis),
+        trace: args.trace,
         checkpoint_interval: Duration::from_secs_f64(args.checkpoint_secs),
     };
     let outcome = experiment::run(&exp, &opts)?;

@@ -28,6 +28,7 @@ pub mod seeding;
 pub mod setup;
 pub mod store;
 pub mod sweep;
+pub mod trace;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;

@@ -141,6 +141,11 @@ pub fn slug(name: &str) -> String {
 }
 
 /// A CSV field: quoted when it holds a comma, a quote or a newline.
+/// A CSV field, quoted when it holds a comma, a quote or a newline.
+pub fn csv_field(s: &str) -> String {
+    field(s)
+}
+
 fn field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))

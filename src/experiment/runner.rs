@@ -7,6 +7,7 @@ use super::progress::Progress;
 use super::seeding::start_job;
 use super::setup::Experiment;
 use super::store::{self, Checkpoint, CurveRow, OutDir, RunRecord};
+use super::trace::Tracer;
 use anyhow::{bail, Context, Result};
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -65,6 +66,9 @@ pub struct RunOptions {
     /// Sleep this long after every generation (a test hook: makes a tiny
     /// search slow enough to be killed mid-way).
     pub generation_delay: Option<Duration>,
+    /// Trace the swarm's internals per generation into `trace.csv`
+    /// ([`super::trace`]); changes no other output.
+    pub trace: bool,
 }
 
 /// What a run ended with.
@@ -178,6 +182,9 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
     let records = outputs::load_records(exp, &out)?;
     let timing = opts.timing && exp.scenario().experiment.timing;
     let summary = outputs::write_all(exp, &records, &out.root, timing)?;
+    if records.iter().any(|r| !r.trace.is_empty()) {
+        super::trace::write(&records, &out.root)?;
+    }
     Ok(RunOutcome::Complete(summary))
 }
 
@@ -225,6 +232,7 @@ fn run_job(
                 rng,
                 curve: Vec::new(),
                 elapsed_us: t0.elapsed().as_micros() as u64,
+                trace: Vec::new(),
             }
         }
     };
@@ -241,12 +249,20 @@ fn run_job(
         let generation = ck.state.progress.generation;
         // One generation: one ask/tell (synchronous), or one per particle
         // (`update = "asynchronous"`, whose asks return one position each).
+        let mut tracer = opts.trace.then(Tracer::new);
         while ck.state.progress.generation == generation {
             solver.ask_into(&mut ck.state, &mut ck.rng, &mut xs);
-            problem.evaluate_rows(&xs, &mut evals);
+            match tracer.as_mut() {
+                Some(t) => t.evaluate(&exp.problem, &ck.state, &xs, &mut evals),
+                None => problem.evaluate_rows(&xs, &mut evals),
+            }
             solver.tell(&mut ck.state, &evals, &mut ck.rng);
         }
         ck.elapsed_us += t0.elapsed().as_micros() as u64;
+        if let Some(t) = tracer {
+            // After the clock: e_best's evaluation is not the search's time.
+            ck.trace.push(t.finish(&exp.problem, &ck.state));
+        }
         let p = &ck.state.progress;
         let (best, branch) = match &p.best {
             Some(b) => (b.evaluation.value, b.evaluation.tag.clone()),
@@ -286,6 +302,7 @@ fn run_job(
         best: ck.state.progress.best,
         curve: ck.curve,
         elapsed_us: ck.elapsed_us,
+        trace: ck.trace,
     };
     store::save(&out.record_path(job), &record)?;
     // The record is durable; the checkpoint is now stale.

@@ -53,6 +53,10 @@ pub struct Checkpoint {
     pub curve: Vec<CurveRow>,
     /// Wall-clock microseconds spent in the search so far.
     pub elapsed_us: u64,
+    /// The trace rows so far (`--trace`; absent otherwise, so an untraced
+    /// checkpoint is byte for byte what it was before the trace existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trace: Vec<super::trace::TraceRow>,
 }
 
 /// A finished job.
@@ -75,6 +79,9 @@ pub struct RunRecord {
     /// Wall-clock microseconds spent in the search (init, ask, evaluate,
     /// tell; not checkpoint I/O).
     pub elapsed_us: u64,
+    /// One trace row per generation (`--trace`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trace: Vec<super::trace::TraceRow>,
 }
 
 /// The paths of an output folder.
@@ -271,6 +278,7 @@ mod tests {
             best: None,
             evaluations: 6,
             elapsed_us: 5,
+            trace: Vec::new(),
         };
         let p = dir.path().join("r.cbor");
         save(&p, &rec).unwrap();

@@ -98,6 +98,11 @@ impl Scratch {
         self.0 = Some(buffers);
     }
 
+    /// The buffers, if any were made.
+    fn get(&self) -> Option<&Buffers> {
+        self.0.as_deref()
+    }
+
     /// The buffers, in place.
     fn get_mut(&mut self) -> &mut Buffers {
         self.0.get_or_insert_with(Default::default)
@@ -120,6 +125,9 @@ pub(crate) struct Buffers {
     pub(crate) sample: Vec<f64>,
     pub(crate) ebest_norm: Vec<f64>,
     pub(crate) ebest: Vec<f64>,
+    /// The kernel estimate of the e_best in `ebest_norm`, when the last
+    /// step drew one (read by observers only, never by the search).
+    pub(crate) ebest_estimate: Option<f64>,
     /// Per-dimension velocity limit `fraction * width` (empty: no clamp).
     pub(crate) vmax: Vec<f64>,
     /// A step's raw factor draws, drawn before any particle moves.
@@ -266,6 +274,16 @@ impl SwarmState {
     /// The global best position.
     pub fn gbest_position(&self) -> &[f64] {
         self.pbest_of(self.gbest)
+    }
+
+    /// NEPSO's estimated best position of the last step, normalised to the
+    /// unit box, with its kernel estimate (eq. 22): `None` for the other
+    /// rules, once eq. (17) is in force, and after a resume until the next
+    /// step. With e_best per particle, the last particle's. For observers
+    /// (`nepso run --trace`); the search never reads it.
+    pub fn last_ebest(&self) -> Option<(&[f64], f64)> {
+        let b = self.scratch.get()?;
+        b.ebest_estimate.map(|e| (b.ebest_norm.as_slice(), e))
     }
 
     /// Index of the best personal best in the ring neighbourhood of `i`
@@ -557,6 +575,7 @@ impl SwarmSolver {
     /// in force (the kernel coefficients are then ready in `scratch`), `None`
     /// for eq. (17) and for the other rules.
     fn plan(&self, s: &mut SwarmState, scratch: &mut Buffers) -> Option<usize> {
+        scratch.ebest_estimate = None;
         let o = &self.options;
         let mut nepso_k = None;
         if let (Rule::Nepso { k, .. }, Some(repo)) = (self.rule, s.repository.as_mut()) {
@@ -611,18 +630,17 @@ impl SwarmSolver {
         scratch.ebest_norm.resize(dim, 0.0);
         scratch.ebest.resize(dim, 0.0);
         let repo = s.repository.as_ref().expect("nepso has a repository");
-        let valid = repo
-            .estimated_best(
-                k,
-                self.options.sampling,
-                s.direction,
-                &scratch.q,
-                &scratch.base,
-                rng,
-                &mut scratch.kernel,
-                &mut scratch.ebest_norm,
-            )
-            .is_some();
+        scratch.ebest_estimate = repo.estimated_best(
+            k,
+            self.options.sampling,
+            s.direction,
+            &scratch.q,
+            &scratch.base,
+            rng,
+            &mut scratch.kernel,
+            &mut scratch.ebest_norm,
+        );
+        let valid = scratch.ebest_estimate.is_some();
         for d in 0..dim {
             scratch.ebest[d] = s.lower[d] + scratch.ebest_norm[d] * (s.upper[d] - s.lower[d]);
         }

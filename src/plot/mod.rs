@@ -2,8 +2,10 @@
 //! generation, one line per method, as SVG and PNG; and the Table 11
 //! figure of eq. 28 rates per reading ([`eq28_rates`]).
 
+mod bands;
 mod rates;
 
+pub use bands::{bands, quartiles, BandSeries, Panel};
 pub use rates::{eq28_rates, RateGroup};
 
 use anyhow::{anyhow, Result};
@@ -61,7 +63,7 @@ pub fn convergence(
     Ok(())
 }
 
-fn color(i: usize) -> RGBColor {
+pub(crate) fn color(i: usize) -> RGBColor {
     // Colour-blind-safe (Okabe–Ito) first, then the plotters palette.
     const OI: [RGBColor; 7] = [
         RGBColor(0, 114, 178),
@@ -277,7 +279,7 @@ pub fn legend_position(
 /// A short tick label: at most 4 significant digits, trailing zeros dropped,
 /// scientific notation outside [1e-3, 1e4). Log axes put ticks at values such
 /// as 9.999999999999e-5, which `{}` would print in full.
-fn tick_label(y: f64) -> String {
+pub(crate) fn tick_label(y: f64) -> String {
     fn trim(s: &str) -> &str {
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.')

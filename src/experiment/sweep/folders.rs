@@ -567,6 +567,7 @@ pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<F
                     timing: true,
                     checkpoint_interval: Duration::ZERO,
                     generation_delay: None,
+                    trace: false,
                 };
                 match runner::run(&r.exp, &opts_run)
                     .with_context(|| format!("reading `{}`, run {run}", r.spec.name))
