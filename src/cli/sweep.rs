@@ -162,7 +162,15 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
                 scores.push(s);
             }
         }
-        print!("{}", table11::next_stage_cases(&readings, &scores, 10, 5));
+        match sw.spec.rank_by {
+            crate::experiment::sweep::RankBy::WalkShape => print!(
+                "{}",
+                crate::experiment::sweep::nepso_stages::next_stage(&readings, &scores)
+            ),
+            crate::experiment::sweep::RankBy::Table11Shape => {
+                print!("{}", table11::next_stage_cases(&readings, &scores, 10, 5))
+            }
+        }
         return Ok(());
     }
     std::fs::copy(&args.sweep, out.join("sweep.toml"))
@@ -185,7 +193,7 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
             );
         }
     }
-    write_table11(sw, out, &readings)
+    write_table11(sw, out, &readings, args)
 }
 
 /// How many readings the Table 11 figure shows.
@@ -198,12 +206,18 @@ fn write_table11(
     sw: &Sweep,
     out: &Path,
     readings: &[crate::experiment::sweep::FolderReading],
+    args: &SweepArgs,
 ) -> Result<()> {
-    use crate::experiment::sweep::table11;
+    use crate::experiment::sweep::{table11, table69};
     let mut scores = Vec::new();
     for r in readings {
         if let Some(s) = table11::score_reading(r, true)? {
             scores.push(s);
+        }
+    }
+    if let Some(fits) = table69::fits(sw, readings, out, args.threads, !args.quiet)? {
+        for s in &mut scores {
+            s.table69_fit = fits.get(&s.reading).copied();
         }
     }
     let table = PathBuf::from(format!("{}.csv", out.display()));

@@ -32,9 +32,11 @@
 pub mod execute;
 pub mod expand;
 pub mod folders;
+pub mod nepso_stages;
 pub mod report;
 pub mod spec;
 pub mod table11;
+pub mod table69;
 
 pub use execute::{run_one, run_sweep, BaseInfo, SweepOptions, SweepResults};
 pub use expand::{expand_file, value_text, Reading, ReadingSpec, Sweep, MAX_READINGS};

@@ -1,0 +1,236 @@
+//! The later stages of the screen of NEPSO's own open points (issue 24;
+//! the design was fixed before the runs in docs/study-cpg.md, "NEPSO's
+//! own open points on the robot"): from the walk ranking of the readings
+//! finished so far,
+//!
+//! * stage 2: the [`STAGE2_TOP`] best readings with each of the other
+//!   bandwidths of [`BANDWIDTHS`];
+//! * stage 3: the [`STAGE3_TOP`] best readings of stages 1–2 with K =
+//!   [`STAGE3_K`].
+//!
+//! The cases are printed as `[[sweep.cases]]` TOML (`nepso sweep ...
+//! --next-stage`) and pasted into the sweep file unchanged. A reading is
+//! described by its effective NEPSO fields (not by its overrides), so
+//! `base` is treated like any other reading.
+
+use super::folders::FolderReading;
+use super::spec::RankBy;
+use super::table11::{ranking, ReadingScore};
+use crate::optim::options::{Bandwidth, EBest, NepsoRule, Sampling, WhenFull};
+use crate::optim::{Algorithm, SwarmOptions};
+use std::fmt::Write as _;
+
+/// How many stage-1 readings get the other bandwidths.
+pub const STAGE2_TOP: usize = 8;
+/// How many readings of stages 1–2 get K = [`STAGE3_K`].
+pub const STAGE3_TOP: usize = 12;
+/// Stage 3's K (Table 10's is 10).
+pub const STAGE3_K: usize = 30;
+/// The screen's bandwidths: `fixed` h values, then the two rules.
+pub const BANDWIDTHS: [(Bandwidth, f64); 6] = [
+    (Bandwidth::Fixed, 0.05),
+    (Bandwidth::Fixed, 0.1),
+    (Bandwidth::Fixed, 0.2),
+    (Bandwidth::Fixed, 0.4),
+    (Bandwidth::Scott, 0.1),
+    (Bandwidth::Silverman, 0.1),
+];
+
+/// One reading's NEPSO fields.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NepsoFields {
+    /// `sampling`.
+    pub sampling: Sampling,
+    /// `bandwidth`.
+    pub bandwidth: Bandwidth,
+    /// `bandwidth_h` (read with `fixed` only).
+    pub h: f64,
+    /// `e_best`.
+    pub e_best: EBest,
+    /// `when_full` (the rule pair: `keep_eq18` goes with `eq18`,
+    /// `switch_eq17` with `eq17_plus_ebest`).
+    pub when_full: WhenFull,
+    /// `nepso_rule`.
+    pub rule: NepsoRule,
+    /// NEPSO's K.
+    pub k: usize,
+}
+
+fn label<T: serde::Serialize>(v: &T) -> String {
+    match toml::Value::try_from(v) {
+        Ok(toml::Value::String(s)) => s,
+        Ok(other) => other.to_string(),
+        Err(_) => String::new(),
+    }
+}
+
+impl NepsoFields {
+    /// The fields of a reading's scenario (`None` without NEPSO).
+    pub fn of(r: &FolderReading) -> Option<Self> {
+        let m = r
+            .methods
+            .iter()
+            .find(|m| m.config.algorithm == Algorithm::Nepso)?;
+        let o: &SwarmOptions = &r.exp.scenario().interpretation;
+        Some(NepsoFields {
+            sampling: o.sampling,
+            bandwidth: o.bandwidth,
+            h: o.bandwidth_h,
+            e_best: o.e_best,
+            when_full: o.when_full,
+            rule: o.nepso_rule,
+            k: m.config.k.unwrap_or(10),
+        })
+    }
+
+    /// The bandwidth's part of a name: `fixed0.1`, `scott`, `silverman`.
+    pub fn bandwidth_label(&self) -> String {
+        match self.bandwidth {
+            Bandwidth::Fixed => format!("fixed{}", self.h),
+            b => label(&b),
+        }
+    }
+
+    /// The reading's name: `sampling-bandwidth-e_best-when_full`, plus
+    /// `-kK` when K is not Table 10's 10.
+    pub fn name(&self) -> String {
+        let mut n = format!(
+            "{}-{}-{}-{}",
+            label(&self.sampling),
+            self.bandwidth_label(),
+            label(&self.e_best),
+            label(&self.when_full)
+        );
+        if self.k != 10 {
+            let _ = write!(n, "-k{}", self.k);
+        }
+        n
+    }
+
+    /// The case as `[[sweep.cases]]` TOML.
+    pub fn case(&self) -> String {
+        let mut s = format!(
+            "\n[[sweep.cases]]\nname = {}\n",
+            toml::Value::from(self.name())
+        );
+        let q = |v: String| toml::Value::from(v).to_string();
+        let _ = writeln!(
+            s,
+            "\"interpretation.sampling\" = {}",
+            q(label(&self.sampling))
+        );
+        let _ = writeln!(
+            s,
+            "\"interpretation.bandwidth\" = {}",
+            q(label(&self.bandwidth))
+        );
+        let _ = writeln!(
+            s,
+            "\"interpretation.bandwidth_h\" = {}",
+            toml::Value::Float(self.h)
+        );
+        let _ = writeln!(s, "\"interpretation.e_best\" = {}", q(label(&self.e_best)));
+        let _ = writeln!(
+            s,
+            "\"interpretation.when_full\" = {}",
+            q(label(&self.when_full))
+        );
+        let _ = writeln!(
+            s,
+            "\"interpretation.nepso_rule\" = {}",
+            q(label(&self.rule))
+        );
+        if self.k != 10 {
+            let _ = writeln!(s, "\"methods.nepso.k\" = {}", self.k);
+        }
+        s
+    }
+}
+
+/// The next stage's cases from the ranking of the finished readings, or a
+/// comment saying that the last stage is in.
+pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
+    let fields = |name: &str| {
+        readings
+            .iter()
+            .find(|r| r.spec.name == name)
+            .and_then(NepsoFields::of)
+    };
+    let all: Vec<NepsoFields> = readings.iter().filter_map(NepsoFields::of).collect();
+    let ranked: Vec<NepsoFields> = ranking(scores, RankBy::WalkShape)
+        .into_iter()
+        .filter_map(|i| fields(&scores[i].reading))
+        .collect();
+    let stage1 = |f: &NepsoFields| (f.bandwidth, f.h) == (Bandwidth::Fixed, 0.1) && f.k == 10;
+    let mut s = String::new();
+    if all.iter().any(|f| f.k != 10) {
+        s.push_str("# Stage 3 is in the sweep: the screen has no further stage.\n");
+    } else if all.iter().any(|f| !stage1(f)) {
+        let _ = writeln!(
+            s,
+            "# Stage 3 of the NEPSO screen (`nepso sweep ... --next-stage`): K = {STAGE3_K} for \
+             the {STAGE3_TOP} best of {} readings of stages 1-2.",
+            ranked.len()
+        );
+        for f in ranked.iter().take(STAGE3_TOP) {
+            s.push_str(&NepsoFields { k: STAGE3_K, ..*f }.case());
+        }
+    } else {
+        let _ = writeln!(
+            s,
+            "# Stage 2 of the NEPSO screen (`nepso sweep ... --next-stage`): the other \
+             bandwidths for the {STAGE2_TOP} best of {} stage-1 readings.",
+            ranked.len()
+        );
+        for f in ranked.iter().filter(|f| stage1(f)).take(STAGE2_TOP) {
+            for &(bandwidth, h) in BANDWIDTHS.iter() {
+                if (bandwidth, h) == (f.bandwidth, f.h) {
+                    continue;
+                }
+                s.push_str(&NepsoFields { bandwidth, h, ..*f }.case());
+            }
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_cases_spell_the_fields() {
+        let f = NepsoFields {
+            sampling: Sampling::AroundEntries,
+            bandwidth: Bandwidth::Fixed,
+            h: 0.05,
+            e_best: EBest::PerParticle,
+            when_full: WhenFull::SwitchEq17,
+            rule: NepsoRule::Eq17PlusEbest,
+            k: 10,
+        };
+        assert_eq!(
+            f.name(),
+            "around_entries-fixed0.05-per_particle-switch_eq17"
+        );
+        let g = NepsoFields {
+            bandwidth: Bandwidth::Silverman,
+            k: 30,
+            ..f
+        };
+        assert_eq!(
+            g.name(),
+            "around_entries-silverman-per_particle-switch_eq17-k30"
+        );
+        let case = g.case();
+        assert!(
+            case.contains("\"interpretation.bandwidth\" = \"silverman\""),
+            "{case}"
+        );
+        assert!(case.contains("\"interpretation.nepso_rule\" = \"eq17_plus_ebest\""));
+        assert!(case.contains("\"methods.nepso.k\" = 30"));
+        // The case parses back as a TOML table with the same fields.
+        let t: toml::Table = toml::from_str(&case.replace("[[sweep.cases]]", "")).unwrap();
+        assert_eq!(t["interpretation.bandwidth_h"].as_float(), Some(0.05));
+    }
+}

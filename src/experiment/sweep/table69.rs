@@ -1,0 +1,87 @@
+//! The Tables 6–9 fit of a folder sweep's readings (`[sweep] table69`,
+//! issue 24: "one NEPSO for the whole paper"). The named sweep file gives
+//! the bases (the four table scenarios), the seed block and the runs; its
+//! readings are replaced by the folder sweep's own (the same names and
+//! overrides, less the `biped.` ones, which a test function does not
+//! have), so a robot reading and its Tables 6–9 fit are the same reading by
+//! construction. The fit is the numerical study's ([`super::report`]).
+
+use super::execute::{run_sweep, SweepOptions};
+use super::expand::Sweep;
+use super::folders::FolderReading;
+use super::report;
+use anyhow::{Context, Result};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The sweep file of `sweep`'s `table69`, with `readings` as its cases.
+pub fn fit_sweep(sweep: &Sweep, readings: &[FolderReading]) -> Result<Option<Sweep>> {
+    let Some(file) = &sweep.spec.table69 else {
+        return Ok(None);
+    };
+    let path: PathBuf = sweep
+        .path
+        .parent()
+        .unwrap_or_else(|| Path::new("."))
+        .join(file);
+    let mut fit = Sweep::load(&path).with_context(|| format!("sweep.table69 = {file:?}"))?;
+    fit.spec.axes = toml::Table::new();
+    fit.spec.include_base = true;
+    fit.spec.cases = readings
+        .iter()
+        .filter(|r| r.spec.name != "base")
+        .map(|r| {
+            let mut case = toml::Table::new();
+            case.insert("name".into(), toml::Value::String(r.spec.name.clone()));
+            for (k, v) in &r.spec.overrides {
+                if !k.starts_with("biped.") {
+                    case.insert(k.clone(), v.clone());
+                }
+            }
+            case
+        })
+        .collect();
+    Ok(Some(fit))
+}
+
+/// Run the fit sweep of `sweep` for `readings` (in memory, seconds to
+/// minutes), write its tables as `<out>-table69/` (`readings.csv`,
+/// `sweep.csv`), and return each reading's fit by name. `None` without
+/// `[sweep] table69`.
+pub fn fits(
+    sweep: &Sweep,
+    readings: &[FolderReading],
+    out: &Path,
+    threads: Option<usize>,
+    progress: bool,
+) -> Result<Option<BTreeMap<String, f64>>> {
+    let Some(fit) = fit_sweep(sweep, readings)? else {
+        return Ok(None);
+    };
+    let dir = PathBuf::from(format!("{}-table69", out.display()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let res = run_sweep(
+        &fit,
+        &SweepOptions {
+            threads,
+            progress,
+            progress_file: Some(dir.join("sweep-progress.cbor")),
+            ..Default::default()
+        },
+    )?;
+    let scores = report::score(&res, &fit.spec)?;
+    let write = |name: &str, text: String| {
+        crate::experiment::store::write_atomic(&dir.join(name), text.as_bytes())
+    };
+    write(
+        "readings.csv",
+        report::readings_csv(&res, &fit.spec, &scores),
+    )?;
+    write("sweep.csv", report::sweep_csv(&res, &fit.spec, &scores))?;
+    Ok(Some(
+        scores
+            .iter()
+            .map(|s| (res.readings[s.reading].name.clone(), s.fit))
+            .collect(),
+    ))
+}
