@@ -5,7 +5,7 @@
 //! how many threads or machines produced the records.
 
 use super::setup::Experiment;
-use super::store::{self, OutDir, RunRecord};
+use super::store::{self, CurveRow, OutDir, RunRecord};
 use crate::optim::Direction;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
@@ -101,13 +101,22 @@ pub fn write_all(
         Direction::Minimize => "mean best fitness (lower is better)",
         Direction::Maximize => "mean best fitness (higher is better)",
     };
-    crate::plot::convergence(
-        &dir.join("convergence"),
-        &title,
-        y_label,
-        &series,
-        direction == Direction::Maximize,
-    )
+    match biped {
+        // Fig. 17 as the paper draws it, and better: one search per seed.
+        Some(_) => crate::plot::bands(
+            &dir.join("convergence"),
+            &title,
+            &[search_panel(exp, records)],
+            1,
+        ),
+        None => crate::plot::convergence(
+            &dir.join("convergence"),
+            &title,
+            y_label,
+            &series,
+            direction == Direction::Maximize,
+        ),
+    }
     .context("drawing the convergence figure")?;
     if let Some(b) = biped {
         let best = best_per_method(exp, records, direction);
@@ -141,12 +150,7 @@ pub fn slug(name: &str) -> String {
 }
 
 /// A CSV field: quoted when it holds a comma, a quote or a newline.
-/// A CSV field, quoted when it holds a comma, a quote or a newline.
 pub fn csv_field(s: &str) -> String {
-    field(s)
-}
-
-fn field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
@@ -163,7 +167,7 @@ pub fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
     let mut s = String::from("method,run,generation,evaluations,best_fitness");
     s.push_str(if with_branch { ",branch\n" } else { "\n" });
     for r in records {
-        let m = field(&r.method);
+        let m = csv_field(&r.method);
         for row in &r.curve {
             // `{}` of f64 is the shortest string that parses back to the same
             // value: byte-stable and lossless.
@@ -174,7 +178,7 @@ pub fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
             );
             if with_branch {
                 s.push(',');
-                s.push_str(&field(row.branch.as_deref().unwrap_or("")));
+                s.push_str(&csv_field(row.branch.as_deref().unwrap_or("")));
             }
             s.push('\n');
         }
@@ -236,7 +240,7 @@ pub fn summary_csv(summary: &Summary) -> String {
         let _ = write!(
             s,
             "{},{},{},{},{},{},{},{}",
-            field(&r.method),
+            csv_field(&r.method),
             r.runs,
             r.mean_best,
             opt(r.std_best),
@@ -277,6 +281,71 @@ pub fn mean_curves(exp: &Experiment, records: &[RunRecord]) -> Vec<(String, Vec<
         .collect()
 }
 
+/// The convergence panel of a biped search (Fig. 17): per method, the
+/// median best-so-far over the runs with its interquartile band, the best
+/// run (the highest final value; ties: the lowest run index) dashed, and
+/// the paper's final value marked at the last generation.
+pub fn search_panel(exp: &Experiment, records: &[RunRecord]) -> crate::plot::Panel {
+    let direction = exp.problem.as_problem().direction();
+    let best = best_per_method(exp, records, direction);
+    let paper = exp.scenario().paper.as_ref();
+    let series = exp
+        .scenario()
+        .methods
+        .iter()
+        .enumerate()
+        .map(|(mi, m)| {
+            let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
+            let len = mine.iter().map(|r| r.curve.len()).max().unwrap_or(0);
+            let quantiles = (0..len)
+                .filter_map(|g| {
+                    let vals: Vec<&CurveRow> = mine.iter().filter_map(|r| r.curve.get(g)).collect();
+                    let v: Vec<f64> = vals.iter().map(|c| c.best_fitness).collect();
+                    let (a, med, b) = crate::plot::quartiles(&v)?;
+                    Some((vals[0].generation as f64, a, med, b))
+                })
+                .collect();
+            let best_curve = best[mi]
+                .map(|r| {
+                    r.curve
+                        .iter()
+                        .map(|c| (c.generation as f64, c.best_fitness))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let last = mine
+                .iter()
+                .flat_map(|r| r.curve.last())
+                .map(|c| c.generation)
+                .max();
+            let mark = paper
+                .and_then(|p| p.values.get(&m.name))
+                .and_then(|v| v.value)
+                .zip(last)
+                .map(|(v, g)| (g as f64, v));
+            crate::plot::BandSeries {
+                label: format!("{} ({} runs)", m.name, mine.len()),
+                color: mi,
+                quantiles,
+                best: best_curve,
+                mark,
+            }
+        })
+        .collect();
+    crate::plot::Panel {
+        title: format!(
+            "median and interquartile band over the runs; best run dashed{}",
+            if paper.is_some() {
+                "; ▲ the paper"
+            } else {
+                ""
+            }
+        ),
+        y_label: "best fitness (higher is better)".into(),
+        series,
+    }
+}
+
 /// The best run of each method (ties: the lowest run index).
 fn best_per_method<'a>(
     exp: &Experiment,
@@ -301,7 +370,7 @@ fn best_params_csv(names: &[String], best: &[Option<&RunRecord>]) -> String {
     let mut s = String::from("method,run,fitness,branch");
     for n in names {
         s.push(',');
-        s.push_str(&field(n));
+        s.push_str(&csv_field(n));
     }
     s.push('\n');
     for r in best.iter().flatten() {
@@ -309,10 +378,10 @@ fn best_params_csv(names: &[String], best: &[Option<&RunRecord>]) -> String {
         let _ = write!(
             s,
             "{},{},{},{}",
-            field(&r.method),
+            csv_field(&r.method),
             r.run,
             b.evaluation.value,
-            field(b.evaluation.tag.as_deref().unwrap_or(""))
+            csv_field(b.evaluation.tag.as_deref().unwrap_or(""))
         );
         for x in &b.position {
             let _ = write!(s, ",{x}");
@@ -373,8 +442,8 @@ mod tests {
     fn slugs_and_fields() {
         assert_eq!(slug("Canonical PSO"), "canonical-pso");
         assert_eq!(slug("PSO variant 3 (Gaussian)"), "pso-variant-3-gaussian");
-        assert_eq!(field("a,b"), "\"a,b\"");
-        assert_eq!(field("a \"b\""), "\"a \"\"b\"\"\"");
-        assert_eq!(field("plain"), "plain");
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("a \"b\""), "\"a \"\"b\"\"\"");
+        assert_eq!(csv_field("plain"), "plain");
     }
 }

@@ -61,7 +61,12 @@ pub fn quartiles(values: &[f64]) -> Option<(f64, f64, f64)> {
 pub fn bands(stem: &Path, title: &str, panels: &[Panel], columns: usize) -> Result<()> {
     let columns = columns.clamp(1, panels.len().max(1));
     let rows = panels.len().div_ceil(columns).max(1);
-    let size = (560 * columns as u32, 40 + 400 * rows as u32);
+    // One panel gets the size of the other convergence figures.
+    let size = if panels.len() == 1 {
+        (900, 580)
+    } else {
+        (560 * columns as u32, 40 + 400 * rows as u32)
+    };
     let svg = stem.with_extension("svg");
     let png = stem.with_extension("png");
     {
@@ -136,6 +141,7 @@ where
         .map_err(err)?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE.mix(0.0))
         .x_desc("generation")
         .y_desc(panel.y_label.as_str())
         .x_label_formatter(&|x| format!("{x:.0}"))
