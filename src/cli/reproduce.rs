@@ -1,7 +1,6 @@
 //! `nepso reproduce`: every scenario of `scenarios/quick/` or `scenarios/`.
 
 use super::inspect::toml_files;
-use super::run::default_out;
 use super::run::parse_secs;
 use crate::experiment::{self, outputs, Experiment, LoadedScenario, RunOptions, RunOutcome};
 use anyhow::Result;
@@ -36,6 +35,13 @@ pub struct ReproduceArgs {
     /// Leave `mean_time_us` empty.
     #[arg(long)]
     pub no_timing: bool,
+    /// Write the results under this folder (each scenario into
+    /// `<root>/<experiment.name>/`).
+    #[arg(long, default_value = "results")]
+    pub out_root: PathBuf,
+    /// The committed full results, whose verdicts close the run.
+    #[arg(long, default_value = "results")]
+    pub committed: PathBuf,
 }
 
 /// Sub-folders of the scenario folder that `reproduce` runs too: the
@@ -67,9 +73,10 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         exps.push(Experiment::build(LoadedScenario::load(f)?)?);
     }
     let mut tables = String::new();
+    let mut outs = Vec::new();
     for (exp, file) in exps.iter().zip(&files) {
         let opts = RunOptions {
-            out: default_out(&exp.loaded),
+            out: args.out_root.join(&exp.scenario().experiment.name),
             threads: args.threads,
             resume: !args.force,
             force: args.force,
@@ -85,10 +92,37 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
             RunOutcome::Complete(summary) => {
                 tables.push_str(&outputs::format_table(&summary));
                 tables.push('\n');
+                outs.push(opts.out.clone());
             }
             other => return super::run::report(exp, &opts, file, other),
         }
     }
     println!("\n{tables}");
+    let verdicts = crate::report::verdicts::verdicts(&args.committed)?;
+    println!(
+        "{}",
+        crate::report::verdicts::verdicts_text(&verdicts, &args.committed)
+    );
+    let page_dir = if args.quick {
+        args.out_root.join("quick")
+    } else {
+        args.out_root.clone()
+    };
+    std::fs::create_dir_all(&page_dir)?;
+    let title = if args.quick {
+        "The quick reproduction"
+    } else {
+        "The full reproduction"
+    };
+    let intro = format!(
+        "Written by `nepso reproduce{}`: each scenario's budget against the paper's, its \
+         table, its convergence figure and its best gaits. A quick budget cannot show the \
+         paper's numbers; the verdicts come from the committed full results.",
+        if args.quick { " --quick" } else { "" }
+    );
+    let text = crate::report::page::page(title, &intro, &outs, &page_dir, &args.committed)?;
+    let path = page_dir.join("REPORT.md");
+    std::fs::write(&path, text)?;
+    println!("The report, with every figure: {}", path.display());
     Ok(())
 }

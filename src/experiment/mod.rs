@@ -15,6 +15,7 @@
 //! The one exception is the wall-clock `mean_time_us` (empty with
 //! `--no-timing`).
 
+pub mod budget;
 pub mod cpg_study;
 pub mod job;
 pub mod limits;

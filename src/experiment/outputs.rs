@@ -47,6 +47,9 @@ pub struct Summary {
     pub direction: Direction,
     /// One row per method.
     pub rows: Vec<SummaryRow>,
+    /// The scenario's budget against the paper's, when it is not the
+    /// paper's ([`super::budget::budget_line`]).
+    pub budget: Option<String>,
 }
 
 /// The records of every job of `exp` in `out`, in output order. Errors if
@@ -223,6 +226,7 @@ pub fn summarise(exp: &Experiment, records: &[RunRecord], timing: bool) -> Summa
         paper_source: paper.map(|p| p.source.clone()),
         direction: exp.problem.as_problem().direction(),
         rows,
+        budget: super::budget::budget_line(exp.scenario()),
     }
 }
 
@@ -394,6 +398,16 @@ fn best_params_csv(names: &[String], best: &[Option<&RunRecord>]) -> String {
 /// The terminal table: ours beside the paper's.
 pub fn format_table(summary: &Summary) -> String {
     let mut s = String::new();
+    if let Some(b) = &summary.budget {
+        let _ = writeln!(s, "{b}");
+    }
+    // Starred when the budget is not the paper's: the paper's value is at
+    // its own budget.
+    let paper = if summary.budget.is_some() {
+        "paper*"
+    } else {
+        "paper"
+    };
     let _ = writeln!(
         s,
         "{}{}",
@@ -407,7 +421,7 @@ pub fn format_table(summary: &Summary) -> String {
     let _ = writeln!(
         s,
         "  {:<28} {:>5} {:>13} {:>12} {:>13} {:>13} {:>12} {:>12}",
-        "method", "runs", "mean best", "std", "best of runs", "paper", "time/run µs", "paper µs"
+        "method", "runs", "mean best", "std", "best of runs", paper, "time/run µs", "paper µs"
     );
     for r in &summary.rows {
         let g = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_else(|| "-".into());

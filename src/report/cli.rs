@@ -8,8 +8,17 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReportArgs {
     /// Results folders (each with a summary.csv written by `nepso run`).
-    #[arg(required = true)]
+    #[arg(required_unless_present_any = ["verdicts", "page"])]
     pub dirs: Vec<PathBuf>,
+    /// Print "what reproduces": each claim of the paper, the committed
+    /// result that tests it and the verdict, from the CSVs under this
+    /// results folder.
+    #[arg(long, value_name = "RESULTS", num_args = 0..=1, default_missing_value = "results")]
+    pub verdicts: Option<PathBuf>,
+    /// Write `RESULTS/REPORT.md`: every results folder under RESULTS (its
+    /// budget, table, convergence figure and best gaits) and the verdicts.
+    #[arg(long, value_name = "RESULTS", num_args = 0..=1, default_missing_value = "results")]
+    pub page: Option<PathBuf>,
     /// Write the Markdown here instead of standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -27,6 +36,15 @@ pub struct ReportArgs {
 
 /// Run `nepso report`.
 pub fn report(args: &ReportArgs) -> Result<()> {
+    if let Some(results) = &args.verdicts {
+        let v = super::verdicts::verdicts(results)?;
+        return write_out(args, &super::verdicts::verdicts_markdown(&v, ""));
+    }
+    if let Some(results) = &args.page {
+        let path = write_page(results)?;
+        eprintln!("wrote {}", path.display());
+        return Ok(());
+    }
     if args.sweep {
         let mut text = String::new();
         for d in &args.dirs {
@@ -55,6 +73,24 @@ pub fn report(args: &ReportArgs) -> Result<()> {
     };
     let text = render(&folders, &opts);
     write_out(args, &text)
+}
+
+/// Write `results/REPORT.md` for every results folder under `results`;
+/// returns its path.
+pub fn write_page(results: &std::path::Path) -> Result<PathBuf> {
+    let folders = super::page::find_folders(results)?;
+    let text = super::page::page(
+        "The committed results",
+        "Every results folder of the project with a `summary.csv`, written by `nepso report --page`: \
+         its budget against the paper's, its table, its convergence figure and its best gaits. \
+         The studies behind the verdicts are in docs/study-numerical.md and docs/study-cpg.md.",
+        &folders,
+        results,
+        results,
+    )?;
+    let path = results.join("REPORT.md");
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+    Ok(path)
 }
 
 fn write_out(args: &ReportArgs, text: &str) -> Result<()> {

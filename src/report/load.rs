@@ -3,6 +3,60 @@
 use anyhow::{anyhow, bail, Context, Result};
 use std::path::{Path, PathBuf};
 
+/// A CSV as header + rows of strings (the committed tables of the
+/// studies, read by name).
+pub struct CsvTable {
+    /// The column names.
+    pub header: Vec<String>,
+    /// The rows, as text.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl CsvTable {
+    /// Read `path`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let mut rdr =
+            csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+        let header = rdr.headers()?.iter().map(String::from).collect();
+        let mut rows = Vec::new();
+        for (i, r) in rdr.records().enumerate() {
+            let r = r.with_context(|| format!("{}: row {}", path.display(), i + 2))?;
+            rows.push(r.iter().map(String::from).collect());
+        }
+        Ok(CsvTable { header, rows })
+    }
+    /// The index of column `name`.
+    pub fn col(&self, name: &str) -> Result<usize> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("no column `{name}`"))
+    }
+}
+
+impl CsvTable {
+    /// The rows whose column `col` is `value`.
+    pub fn rows_where(&self, col: &str, value: &str) -> Result<Vec<&Vec<String>>> {
+        let c = self.col(col)?;
+        Ok(self.rows.iter().filter(|r| r[c] == value).collect())
+    }
+
+    /// Cell `col` of `row`, parsed as a number (`None` when empty or not a
+    /// number).
+    pub fn num(&self, row: &[String], col: &str) -> Option<f64> {
+        let c = self.col(col).ok()?;
+        row.get(c)?.trim().parse().ok()
+    }
+
+    /// Cell `col` of `row`, as text (empty when the column is missing).
+    pub fn text<'a>(&self, row: &'a [String], col: &str) -> &'a str {
+        self.col(col)
+            .ok()
+            .and_then(|c| row.get(c))
+            .map_or("", |s| s.as_str())
+    }
+}
+
 /// One row of `summary.csv`: the very type the runner writes it from
 /// (`paper_value` and `paper_time_us` are optional columns; empty cells are
 /// `None`).

@@ -16,7 +16,9 @@ pub mod cli;
 pub mod format;
 pub mod load;
 pub mod markdown;
+pub mod page;
 pub mod sweep;
+pub mod verdicts;
 
 pub use load::{load_folder, FolderResult, MethodRow};
 pub use markdown::{render, ReportOptions};

@@ -9,36 +9,11 @@
 //! * the sensitivity: how far each axis moves the median fit.
 
 use super::format::sig4;
+use super::load::CsvTable as Table;
 use anyhow::{bail, Context, Result};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// A CSV as header + rows of strings.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    fn load(path: &Path) -> Result<Self> {
-        let mut rdr =
-            csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-        let header = rdr.headers()?.iter().map(String::from).collect();
-        let mut rows = Vec::new();
-        for (i, r) in rdr.records().enumerate() {
-            let r = r.with_context(|| format!("{}: row {}", path.display(), i + 2))?;
-            rows.push(r.iter().map(String::from).collect());
-        }
-        Ok(Table { header, rows })
-    }
-    fn col(&self, name: &str) -> Result<usize> {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("no column `{name}`"))
-    }
-}
 
 fn num_cell(s: &str) -> String {
     s.parse::<f64>().map(sig4).unwrap_or_else(|_| s.to_string())

@@ -1,0 +1,334 @@
+//! "What reproduces": each claim of the paper, the committed full result
+//! that tests it (its folder and number) and the verdict, computed from the
+//! committed CSVs of `results/` every time it is printed (`nepso report
+//! --verdicts`, and at the end of `nepso reproduce`), so the table cannot
+//! drift from them. The rules that turn numbers into verdicts are the
+//! studies' own, fixed before their runs (docs/study-numerical.md,
+//! docs/study-cpg.md).
+
+use super::load::{load_folder, CsvTable};
+use crate::experiment::sweep::table11::{TABLE69_FIT_MARK, WALK_METRES};
+use anyhow::Result;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The significance level of the pre-registered tests.
+const ALPHA: f64 = 0.05;
+
+/// One claim and what the committed results say of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    /// The paper's claim.
+    pub claim: String,
+    /// The committed result: its file, relative to the results folder.
+    pub source: String,
+    /// The numbers read from it.
+    pub measured: String,
+    /// The verdict.
+    pub verdict: String,
+}
+
+fn missing(claim: &str, source: &str) -> Verdict {
+    Verdict {
+        claim: claim.into(),
+        source: source.into(),
+        measured: "no committed result".into(),
+        verdict: "–".into(),
+    }
+}
+
+fn p_text(p: Option<f64>) -> String {
+    match p {
+        Some(p) if p < 0.001 => "p < 0.001".into(),
+        Some(p) => format!("p = {p:.3}"),
+        None => "p –".into(),
+    }
+}
+
+/// The numerical study's claims, from its confirmation block: `base` is
+/// the literal profile, rank 1 the paper-fit one.
+fn numerical(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
+    const FILE: &str = "study/confirmation/readings.csv";
+    let claims = [
+        ("Tables 6 and 8: the printed means", ""),
+        (
+            "Table 6: NEPSO has the best mean on Rosenbrock",
+            "rosenbrock_nepso_best",
+        ),
+        (
+            "Table 7: NEPSO and variant 3 solve Sphere",
+            "sphere_nepso_and_v3_solve",
+        ),
+        (
+            "Table 8: NEPSO has the best mean on Griewank",
+            "griewank_nepso_best",
+        ),
+        (
+            "Table 9: NEPSO has the best mean on Rastrigin",
+            "rastrigin_nepso_best",
+        ),
+    ];
+    let path = results.join(FILE);
+    if !path.exists() {
+        out.extend(claims.iter().map(|(c, _)| missing(c, FILE)));
+        return Ok(());
+    }
+    let t = CsvTable::load(&path)?;
+    let (Some(lit), Some(fit)) = (
+        t.rows_where("reading", "base")?.first().copied(),
+        t.rows_where("rank", "1")?.first().copied(),
+    ) else {
+        out.extend(claims.iter().map(|(c, _)| missing(c, FILE)));
+        return Ok(());
+    };
+    let (fl, ff) = (t.num(lit, "fit"), t.num(fit, "fit"));
+    let f = |v: Option<f64>| v.map_or("–".into(), |x| format!("{x:.3}"));
+    out.push(Verdict {
+        claim: claims[0].0.into(),
+        source: FILE.into(),
+        measured: format!(
+            "fit (RMS log10 error over the 10 printed means): literal {}, paper-fit {}",
+            f(fl),
+            f(ff)
+        ),
+        verdict: if ff.is_some_and(|x| x <= TABLE69_FIT_MARK) {
+            format!("reproduced under the paper-fit reading (fit ≤ {TABLE69_FIT_MARK})")
+        } else {
+            "not reproduced".into()
+        },
+    });
+    for (claim, col) in &claims[1..] {
+        let holds = |row: &[String]| t.text(row, col) == "true";
+        let p = |row: &[String]| t.num(row, &format!("{col}_p"));
+        let cell = |row: &[String]| {
+            let yes = if holds(row) { "yes" } else { "no" };
+            match p(row) {
+                Some(_) => format!("{yes} ({})", p_text(p(row))),
+                None => yes.to_string(),
+            }
+        };
+        out.push(Verdict {
+            claim: (*claim).into(),
+            source: FILE.into(),
+            measured: format!("literal: {}; paper-fit: {}", cell(lit), cell(fit)),
+            verdict: match (holds(lit), holds(fit)) {
+                (true, true) => "holds under both readings".into(),
+                (false, true) => "holds under the paper-fit reading only".into(),
+                (true, false) => "holds under the literal reading only".into(),
+                (false, false) => "not reproduced".into(),
+            },
+        });
+    }
+    Ok(())
+}
+
+/// Table 11 from issue 14's confirmation (block B): the rank-1 reading is
+/// the paper-fit robot.
+fn table11(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
+    const FILE: &str = "cpg-study/confirmation.csv";
+    let claims = [
+        "Table 11: NEPSO reaches eq. 28 more reliably than the PSOs",
+        "Table 11: only NEPSO reaches eq. 28",
+    ];
+    let path = results.join(FILE);
+    if !path.exists() {
+        out.extend(claims.iter().map(|c| missing(c, FILE)));
+        return Ok(());
+    }
+    let t = CsvTable::load(&path)?;
+    let rows = t.rows_where("rank", "1")?;
+    let Some(nepso) = rows.iter().find(|r| t.text(r, "method") == "NEPSO") else {
+        out.extend(claims.iter().map(|c| missing(c, FILE)));
+        return Ok(());
+    };
+    let reading = t.text(nepso, "reading").to_string();
+    let seeds = t.text(nepso, "seeds").to_string();
+    let count = |r: &[String]| t.text(r, "eq28_runs").to_string();
+    let psos: Vec<&&Vec<String>> = rows
+        .iter()
+        .filter(|r| t.text(r, "method") != "NEPSO")
+        .collect();
+    let ps: Vec<Option<f64>> = psos.iter().map(|r| t.num(r, "fisher_p")).collect();
+    let worst = ps.iter().flatten().copied().fold(0.0, f64::max);
+    let all = !ps.is_empty() && ps.iter().all(|p| p.is_some_and(|p| p < ALPHA));
+    let counts: Vec<String> = psos.iter().map(|r| count(r)).collect();
+    out.push(Verdict {
+        claim: claims[0].into(),
+        source: FILE.into(),
+        measured: format!(
+            "`{reading}`, {seeds} seeds: NEPSO {} in eq. 28, the PSOs {} (one-sided Fisher, largest {})",
+            count(nepso),
+            counts.join(", "),
+            p_text(Some(worst))
+        ),
+        verdict: if all {
+            format!("reproduced under `{reading}` (the paper-fit robot)")
+        } else {
+            "not reproduced".into()
+        },
+    });
+    let shape = t.num(nepso, "shape");
+    out.push(Verdict {
+        claim: claims[1].into(),
+        source: FILE.into(),
+        measured: format!(
+            "the PSOs reach eq. 28 in {} of {seeds} seeds (shape {})",
+            counts.join(", "),
+            shape.map_or("–".into(), |s| format!("{s:+.2}"))
+        ),
+        verdict: if shape == Some(1.0) {
+            "reproduced".into()
+        } else {
+            "not reproduced".into()
+        },
+    });
+    Ok(())
+}
+
+/// Fig. 17: NEPSO's gait walks (47.9 is a walk of about 1.4 m). From the
+/// NEPSO confirmation (issue 24) when it is committed, else from the
+/// paper-fit robot's block-B search.
+fn walk(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
+    const CLAIM: &str = "Fig. 17 / Table 11: NEPSO's search walks (47.9)";
+    const CONFIRM: &str = "cpg-study/nepso-confirmation.csv";
+    const BLOCK_B: &str = "cpg-study/confirmation.csv";
+    if results.join(CONFIRM).exists() {
+        let t = CsvTable::load(&results.join(CONFIRM))?;
+        let rows = t.rows_where("rank", "1")?;
+        if let Some(n) = rows.iter().find(|r| t.text(r, "method") == "NEPSO") {
+            let psos: Vec<&&Vec<String>> = rows
+                .iter()
+                .filter(|r| t.text(r, "method") != "NEPSO")
+                .collect();
+            let ps: Vec<Option<f64>> = psos.iter().map(|r| t.num(r, "fisher_walk_p")).collect();
+            let pass = !ps.is_empty() && ps.iter().all(|p| p.is_some_and(|p| p < ALPHA));
+            let fit = t.num(n, "table69_fit");
+            let counts: Vec<&str> = psos.iter().map(|r| t.text(r, "walk_runs")).collect();
+            out.push(Verdict {
+                claim: CLAIM.into(),
+                source: CONFIRM.into(),
+                measured: format!(
+                    "best reading `{}`: NEPSO walks in {} of {} seeds, the PSOs in {}; Tables 6–9 fit {}",
+                    t.text(n, "reading"),
+                    t.text(n, "walk_runs"),
+                    t.text(n, "seeds"),
+                    counts.join(", "),
+                    fit.map_or("–".into(), |f| format!("{f:.3}"))
+                ),
+                verdict: if pass && fit.is_some_and(|f| f <= TABLE69_FIT_MARK) {
+                    "reproduced under that NEPSO reading".into()
+                } else {
+                    "not reproduced".into()
+                },
+            });
+            return Ok(());
+        }
+    }
+    let path = results.join(BLOCK_B);
+    if !path.exists() {
+        out.push(missing(CLAIM, BLOCK_B));
+        return Ok(());
+    }
+    let t = CsvTable::load(&path)?;
+    let rows = t.rows_where("rank", "1")?;
+    let Some(n) = rows.iter().find(|r| t.text(r, "method") == "NEPSO") else {
+        out.push(missing(CLAIM, BLOCK_B));
+        return Ok(());
+    };
+    let dist = t
+        .num(n, "best_torso_x")
+        .zip(t.num(n, "best_s_max"))
+        .map(|(x, s)| x + s);
+    let walks = dist.is_some_and(|d| d >= WALK_METRES);
+    out.push(Verdict {
+        claim: CLAIM.into(),
+        source: BLOCK_B.into(),
+        measured: format!(
+            "`{}`: NEPSO's median {:.2}, best {:.2}, its best gait's torso_x + S_max {}",
+            t.text(n, "reading"),
+            t.num(n, "median_final").unwrap_or(f64::NAN),
+            t.num(n, "max_final").unwrap_or(f64::NAN),
+            dist.map_or("–".into(), |d| format!("{d:.2} m"))
+        ),
+        verdict: if walks {
+            "NEPSO's best gait walks".into()
+        } else {
+            format!("not reproduced: NEPSO's gaits stand (a walk needs ≥ {WALK_METRES} m)")
+        },
+    });
+    Ok(())
+}
+
+/// The time claim (Table 8: NEPSO 3.5 times canonical PSO), from the
+/// paper-fit profile's Griewank run (wall-clock, a shared machine).
+fn time(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
+    const CLAIM: &str = "Table 8: NEPSO takes more time than the PSOs (3.5× canonical)";
+    const DIR: &str = "paper-fit/table8-griewank";
+    if !results.join(DIR).join("summary.csv").exists() {
+        out.push(missing(CLAIM, DIR));
+        return Ok(());
+    }
+    let f = load_folder(&results.join(DIR))?;
+    let t = |m: &str| {
+        f.rows
+            .iter()
+            .find(|r| r.method == m)
+            .and_then(|r| r.mean_time_us)
+    };
+    let ratio = t("NEPSO").zip(t("Canonical PSO")).map(|(a, b)| a / b);
+    out.push(Verdict {
+        claim: CLAIM.into(),
+        source: format!("{DIR}/summary.csv"),
+        measured: ratio.map_or("no timing".into(), |r| {
+            format!("NEPSO / canonical PSO = {r:.2}× (wall-clock per run)")
+        }),
+        verdict: match ratio {
+            Some(r) if r > 1.0 => "as claimed, qualitatively".into(),
+            Some(_) => "not reproduced".into(),
+            None => "–".into(),
+        },
+    });
+    Ok(())
+}
+
+/// Every verdict, from the committed results under `results`.
+pub fn verdicts(results: &Path) -> Result<Vec<Verdict>> {
+    let mut v = Vec::new();
+    numerical(results, &mut v)?;
+    table11(results, &mut v)?;
+    walk(results, &mut v)?;
+    time(results, &mut v)?;
+    Ok(v)
+}
+
+/// The verdicts as a Markdown table; `link` prefixes each source (the path
+/// from the page that shows it to the results folder).
+pub fn verdicts_markdown(v: &[Verdict], link: &str) -> String {
+    let mut s = String::from(
+        "| the paper's claim | committed result | measured | verdict |\n|---|---|---|---|\n",
+    );
+    for x in v {
+        let _ = writeln!(
+            s,
+            "| {} | [{}]({link}{}) | {} | **{}** |",
+            x.claim, x.source, x.source, x.measured, x.verdict
+        );
+    }
+    s
+}
+
+/// The verdicts for a terminal: one block per claim.
+pub fn verdicts_text(v: &[Verdict], results: &Path) -> String {
+    let mut s = format!(
+        "What reproduces (the committed full results in {}/, not this run):\n",
+        results.display()
+    );
+    for x in v {
+        let _ = writeln!(
+            s,
+            "  * {}\n      {}: {}\n      -> {}",
+            x.claim, x.source, x.measured, x.verdict
+        );
+    }
+    s
+}
