@@ -72,6 +72,7 @@ fn measure(text: &str, threads: usize) -> (f64, usize, String) {
         quiet: true,
         timing: false,
         generation_delay: None,
+        trace: false,
         checkpoint_interval: Default::default(),
     };
     let t0 = Instant::now();

@@ -83,7 +83,7 @@ fn write_gait_writes_trajectory_and_pictures() {
     let p = BipedProblem::new(cfg).unwrap();
     let x = to_vector(p.space(), &f.named).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    p.write_gait(&x, dir.path(), "w").unwrap();
+    nepso::experiment::outputs::write_gait(&p, &x, dir.path(), "w").unwrap();
     let csv = dir.path().join("w-trajectory.csv");
     let t = Trajectory::read_csv(std::fs::File::open(&csv).unwrap()).unwrap();
     // 1001 rows (t = 0 and 1000 steps) kept every 10th, plus the last.

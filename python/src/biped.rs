@@ -3,7 +3,6 @@
 
 use crate::{convert, EvaluationCrashed};
 use nepso::biped::{BipedConfig, BipedProblem, Outcome, Trajectory};
-use nepso::cli::evaluate::to_vector;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
@@ -46,7 +45,10 @@ fn vector(
             .map_err(|_| PyValueError::new_err(format!("parameter `{name}` is not a number")))?;
         named.push((name, value));
     }
-    let x = to_vector(problem.space(), &named).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let x = problem
+        .space()
+        .vector_from_named(&named)
+        .map_err(PyValueError::new_err)?;
     if let Err(msg) = problem.space().check(&x) {
         if !unchecked {
             return Err(PyValueError::new_err(format!(

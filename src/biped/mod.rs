@@ -4,12 +4,10 @@
 //! Every reading of the paper made here is in
 //! `docs/interpretations/biped.md`.
 
-pub mod animate;
 pub mod config;
 pub mod episode;
 pub mod fitness;
 pub mod model;
-pub mod render;
 pub mod robustness;
 pub mod trajectory;
 
@@ -26,7 +24,6 @@ use crate::optim::{Bounds, Direction, Evaluation, Problem};
 use crate::sandbox::SandboxError;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Errors building the biped problem.
 #[derive(Debug, thiserror::Error)]
@@ -273,24 +270,6 @@ impl BipedProblem {
             })
             .collect();
         chunks.into_iter().flatten().collect()
-    }
-
-    /// Evaluate `params` once more, write its trajectory CSV and gait picture
-    /// into `dir` (files named `<stem>-trajectory.csv`, `<stem>-gait.svg`/png).
-    pub fn write_gait(&self, params: &[f64], dir: &Path, stem: &str) -> anyhow::Result<()> {
-        let mut traj = Trajectory::default();
-        let o = self.outcome_in_process(params, Some(&mut traj));
-        std::fs::create_dir_all(dir)?;
-        let f = std::fs::File::create(dir.join(format!("{stem}-trajectory.csv")))?;
-        traj.write_csv(std::io::BufWriter::new(f), 10)?;
-        let title = format!("{stem}: {} fitness {:.3}", o.tag, o.value);
-        render::render_gait(
-            &traj,
-            &self.config.model,
-            &dir.join(format!("{stem}-gait")),
-            &title,
-        )?;
-        Ok(())
     }
 }
 

@@ -1,7 +1,8 @@
 //! `nepso evaluate`: one parameter vector through one episode.
 
 use crate::biped::robustness::{self, PerturbSpec};
-use crate::biped::{animate, render, BipedConfig, BipedProblem, Trajectory};
+use crate::biped::{BipedConfig, BipedProblem, Trajectory};
+use crate::plot::{animate, gait as render};
 use crate::cpg::ParamSpace;
 use anyhow::Context;
 use std::path::{Path, PathBuf};
@@ -149,27 +150,9 @@ pub fn read_params(path: &Path) -> anyhow::Result<ParamFile> {
     })
 }
 
-/// Order named values as the space wants them; every name must be known,
-/// every component given once, and every value finite (a NaN or an
-/// infinity is reported as not finite: it is there, but no episode can use
-/// it, and `--unchecked` does not change that).
+/// [`ParamSpace::vector_from_named`] as an `anyhow` error (the CLI's).
 pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<Vec<f64>> {
-    let mut x: Vec<Option<f64>> = vec![None; space.specs().len()];
-    for (n, v) in named {
-        let i = space.index(n).with_context(|| {
-            format!(
-                "unknown parameter `{n}` (known: {})",
-                space.names().join(", ")
-            )
-        })?;
-        anyhow::ensure!(x[i].is_none(), "parameter `{n}` given twice");
-        anyhow::ensure!(v.is_finite(), "parameter `{n}` is {v}, which is not finite");
-        x[i] = Some(*v);
-    }
-    x.iter()
-        .zip(space.specs())
-        .map(|(v, s)| v.with_context(|| format!("parameter `{}` missing", s.name)))
-        .collect()
+    space.vector_from_named(named).map_err(anyhow::Error::msg)
 }
 
 /// A progress bar over the `n` copies of `--perturb`, on stderr when it

@@ -2,7 +2,8 @@
 //! and animated GIFs.
 
 use super::evaluate::parse_config;
-use crate::biped::{animate, render as still, BipedConfig, Trajectory};
+use crate::biped::{BipedConfig, Trajectory};
+use crate::plot::{animate, gait as still};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 

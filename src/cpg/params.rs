@@ -202,6 +202,33 @@ impl ParamSpace {
         self.specs.iter().map(|s| s.upper).collect()
     }
 
+    /// The vector of named values in this space's order: every name must
+    /// be known, every component given once, and every value finite (a NaN
+    /// or an infinity is reported as not finite: it is there, but no
+    /// episode can use it). The error says which name is wrong and how.
+    pub fn vector_from_named(&self, named: &[(String, f64)]) -> Result<Vec<f64>, String> {
+        let mut x: Vec<Option<f64>> = vec![None; self.specs().len()];
+        for (n, v) in named {
+            let i = self.index(n).ok_or_else(|| {
+                format!(
+                    "unknown parameter `{n}` (known: {})",
+                    self.names().join(", ")
+                )
+            })?;
+            if x[i].is_some() {
+                return Err(format!("parameter `{n}` given twice"));
+            }
+            if !v.is_finite() {
+                return Err(format!("parameter `{n}` is {v}, which is not finite"));
+            }
+            x[i] = Some(*v);
+        }
+        x.iter()
+            .zip(self.specs())
+            .map(|(v, s)| v.ok_or_else(|| format!("parameter `{}` missing", s.name)))
+            .collect()
+    }
+
     /// Index of a component by name.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.specs.iter().position(|s| s.name == name)

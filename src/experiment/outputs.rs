@@ -6,6 +6,7 @@
 
 use super::setup::Experiment;
 use super::store::{self, CurveRow, OutDir, RunRecord};
+use crate::biped::{BipedProblem, Trajectory};
 use crate::optim::Direction;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
@@ -131,12 +132,29 @@ pub fn write_all(
         std::fs::create_dir_all(&gaits).with_context(|| format!("creating {}", gaits.display()))?;
         for rec in best.iter().flatten() {
             if let Some(bs) = &rec.best {
-                b.write_gait(&bs.position, &gaits, &slug(&rec.method))
+                write_gait(b, &bs.position, &gaits, &slug(&rec.method))
                     .with_context(|| format!("writing the best gait of {}", rec.method))?;
             }
         }
     }
     Ok(summary)
+}
+
+/// Evaluate `params` once more, write its trajectory CSV and gait picture
+/// into `dir` (files named `<stem>-trajectory.csv`, `<stem>-gait.svg`/png).
+pub fn write_gait(problem: &BipedProblem, params: &[f64], dir: &Path, stem: &str) -> Result<()> {
+    let mut traj = Trajectory::default();
+    let o = problem.outcome_in_process(params, Some(&mut traj));
+    std::fs::create_dir_all(dir)?;
+    let f = std::fs::File::create(dir.join(format!("{stem}-trajectory.csv")))?;
+    traj.write_csv(std::io::BufWriter::new(f), 10)?;
+    let title = format!("{stem}: {} fitness {:.3}", o.tag, o.value);
+    crate::plot::gait::render_gait(
+        &traj,
+        &problem.config().model,
+        &dir.join(format!("{stem}-gait")),
+        &title,
+    )
 }
 
 /// A file-name-safe form of a method label (`Canonical PSO` -> `canonical-pso`).

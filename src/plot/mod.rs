@@ -2,7 +2,9 @@
 //! generation, one line per method, as SVG and PNG; and the Table 11
 //! figure of eq. 28 rates per reading ([`eq28_rates`]).
 
+pub mod animate;
 mod bands;
+pub mod gait;
 mod rates;
 
 pub use bands::{bands, quartiles, BandSeries, Panel};

@@ -12,8 +12,8 @@
 //! first stores only the rectangle that changed, with unchanged pixels
 //! transparent, so a 10 s gait of 201 frames stays well under a megabyte.
 
-use super::config::BipedConfig;
-use super::trajectory::{Trajectory, TrajectoryRow};
+use crate::biped::config::BipedConfig;
+use crate::biped::trajectory::{Trajectory, TrajectoryRow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

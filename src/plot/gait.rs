@@ -3,8 +3,8 @@
 //! (sole outlines whenever a foot rests low on the ground) and the torso
 //! path. Written as SVG and PNG with plotters.
 
-use super::model::ModelConfig;
-use super::trajectory::{Trajectory, TrajectoryRow};
+use crate::biped::model::ModelConfig;
+use crate::biped::trajectory::{Trajectory, TrajectoryRow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
