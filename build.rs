@@ -2,10 +2,16 @@
 //! can add scenes) into one static archive that is linked into tests and
 //! benches only, never into the library or the binary.
 
-use std::env;
-use std::path::PathBuf;
-
 fn main() {
+    // Without the robot floor there is no ODE to link the references to.
+    #[cfg(feature = "biped")]
+    biped();
+}
+
+#[cfg(feature = "biped")]
+fn biped() {
+    use std::env;
+    use std::path::PathBuf;
     println!("cargo:rerun-if-changed=csrc");
     println!("cargo:rerun-if-changed=build.rs");
     let ode = pkg_config::Config::new()

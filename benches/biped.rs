@@ -19,6 +19,9 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
+#[path = "support/cpu.rs"]
+mod cpu;
+
 extern "C" {
     fn nepso_ref_biped(
         flat: *const f64,
@@ -29,18 +32,6 @@ extern "C" {
         dt: f64,
         out_states: *mut f64,
     ) -> i64;
-}
-
-/// CPU time of this thread (s): on a loaded machine it is closer to what
-/// one free core would take than the wall time is.
-fn thread_cpu() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid timespec to write; the clock id is a constant.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -113,23 +104,23 @@ fn bench(label: &str, cfg: &BipedConfig, p: &CpgParams, reps: usize) {
     let (mut full_cpu, mut rr_cpu, mut cc_cpu) = (Vec::new(), Vec::new(), Vec::new());
     for rep in 0..reps {
         let mut time_full = || {
-            let (t, u) = (Instant::now(), thread_cpu());
+            let (t, u) = (Instant::now(), cpu::thread_cpu_seconds());
             black_box(run_episode(cfg, p, None).expect("episode"));
             full.push(t.elapsed().as_secs_f64());
-            full_cpu.push(thread_cpu() - u);
+            full_cpu.push(cpu::thread_cpu_seconds() - u);
         };
         time_full();
         let mut r = || {
-            let (t, u) = (Instant::now(), thread_cpu());
+            let (t, u) = (Instant::now(), cpu::thread_cpu_seconds());
             black_box(rust_replay(cfg, &log, &mut rbuf));
             rr.push(t.elapsed().as_secs_f64());
-            rr_cpu.push(thread_cpu() - u);
+            rr_cpu.push(cpu::thread_cpu_seconds() - u);
         };
         let mut c = || {
-            let (t, u) = (Instant::now(), thread_cpu());
+            let (t, u) = (Instant::now(), cpu::thread_cpu_seconds());
             black_box(c_replay(cfg, &flat, &torques, steps, &mut cbuf));
             cc.push(t.elapsed().as_secs_f64());
-            cc_cpu.push(thread_cpu() - u);
+            cc_cpu.push(cpu::thread_cpu_seconds() - u);
         };
         if rep % 2 == 0 {
             r();

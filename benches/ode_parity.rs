@@ -12,9 +12,14 @@
 //! Run: `cargo bench --bench ode_parity` (set `ODE_BENCH_REPS` for more
 //! repetitions).
 
-use nepso::ode::scenes::{box_on_plane, hinge_chain, legs11, Stepper, CHAIN_LINKS, LEGS11_BODIES};
+#[path = "../tests/support/scenes.rs"]
+mod scenes;
+use scenes::{box_on_plane, hinge_chain, legs11, Stepper, CHAIN_LINKS, LEGS11_BODIES};
 use std::hint::black_box;
 use std::time::Instant;
+
+#[path = "support/cpu.rs"]
+mod cpu;
 
 extern "C" {
     fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;
@@ -63,22 +68,10 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// This thread's CPU time, in seconds: unlike wall time it does not count
-/// the time the (shared, loaded) machine gives to other processes.
-fn thread_cpu_s() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid timespec to write.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
-
 fn time_us_per_step(f: impl FnOnce() -> f64, steps: usize) -> f64 {
-    let t = thread_cpu_s();
+    let t = cpu::thread_cpu_seconds();
     black_box(f());
-    (thread_cpu_s() - t) * 1e6 / steps as f64
+    (cpu::thread_cpu_seconds() - t) * 1e6 / steps as f64
 }
 
 fn main() {

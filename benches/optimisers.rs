@@ -21,19 +21,8 @@ use nepso::optim::{build_solver, MethodConfig, Problem, Solver, SwarmOptions};
 use nepso::seed::run_rng;
 use std::hint::black_box;
 
-/// CPU time of this thread in seconds. On a shared, loaded machine this is
-/// far steadier than wall time (time spent waiting for a core is excluded).
-fn thread_cpu_seconds() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant
-    // that Linux supports.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
+#[path = "support/cpu.rs"]
+mod cpu;
 
 /// One run: (total CPU seconds, of which in `evaluate_batch`, best value).
 /// With `split` the evaluations are timed apart; that costs two
@@ -46,7 +35,7 @@ fn timed_run(
     seed: u64,
     split: bool,
 ) -> (f64, f64, f64) {
-    let start = thread_cpu_seconds();
+    let start = cpu::thread_cpu_seconds();
     let mut eval = 0.0;
     let mut rng = run_rng(7, "bench", seed);
     let mut state = solver.init(problem.bounds(), problem.direction(), &mut rng);
@@ -54,16 +43,16 @@ fn timed_run(
     while !solver.is_done(&state) {
         solver.ask_into(&mut state, &mut rng, &mut xs);
         if split {
-            let t = thread_cpu_seconds();
+            let t = cpu::thread_cpu_seconds();
             problem.evaluate_rows(&xs, &mut evals);
-            eval += thread_cpu_seconds() - t;
+            eval += cpu::thread_cpu_seconds() - t;
         } else {
             problem.evaluate_rows(&xs, &mut evals);
         }
         solver.tell(&mut state, &evals, &mut rng);
     }
     let best = state.progress.best.map_or(0.0, |b| b.evaluation.value);
-    (thread_cpu_seconds() - start, eval, best)
+    (cpu::thread_cpu_seconds() - start, eval, best)
 }
 
 /// Every ask of one run (seeded as in [`timed_run`]), for the replay.
@@ -155,7 +144,7 @@ fn main() {
                 w += tw;
                 sink += best;
             }
-            let start = thread_cpu_seconds();
+            let start = cpu::thread_cpu_seconds();
             let mut evals = Vec::new();
             for asks in &recorded[j] {
                 for xs in asks {
@@ -163,7 +152,7 @@ fn main() {
                     sink += evals[0].value;
                 }
             }
-            let f = thread_cpu_seconds() - start;
+            let f = cpu::thread_cpu_seconds() - start;
             // Round 0 warms caches and the allocator; it is not recorded.
             if round > 0 {
                 total[j].push(t * 1e6 / batch as f64);
@@ -222,9 +211,11 @@ fn main() {
         "  NEPSO asynchronous / synchronous per run:     {:.2}  (target <= 1.2)",
         asynchronous.0 / nep.0
     );
+    #[cfg(feature = "cli")]
     sweep_throughput();
 }
 
+#[cfg(feature = "cli")]
 /// Readings per second of `nepso sweep` on a small sweep of the four table
 /// scenarios (wall time, all cores; distinct jobs are what costs).
 fn sweep_throughput() {

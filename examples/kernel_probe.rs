@@ -2,15 +2,8 @@
 use nepso::optim::nepso::{exp_nonpositive, Repository};
 use nepso::optim::options::Bandwidth;
 use rand::{Rng, SeedableRng};
-fn cpu() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: valid timespec pointer, supported clock.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
+#[path = "../benches/support/cpu.rs"]
+mod cpu;
 fn main() {
     let mut rng = nepso::seed::SearchRng::seed_from_u64(1);
     let dim: usize = std::env::var("PD")
@@ -29,20 +22,20 @@ fn main() {
     let mut scratch = Vec::new();
     let mut out = vec![0.0; 10];
     let reps = 20000;
-    let t = cpu();
+    let t = cpu::thread_cpu_seconds();
     let mut sink = 0.0;
     for _ in 0..reps {
         repo.estimate_many(&samples, &q, &base, &mut scratch, &mut out);
         sink += out[0];
     }
-    let dt = (cpu() - t) / reps as f64;
+    let dt = (cpu::thread_cpu_seconds() - t) / reps as f64;
     println!(
         "estimate_many K=10, M=300, d=10: {:.2} us ({sink})",
         dt * 1e6
     );
     let xs: Vec<f64> = (0..3000).map(|i| -(i as f64) * 0.1).collect();
     let mut ys = vec![0.0; 3000];
-    let t = cpu();
+    let t = cpu::thread_cpu_seconds();
     for _ in 0..reps {
         for (y, &x) in ys.iter_mut().zip(&xs) {
             *y = exp_nonpositive(x);
@@ -51,9 +44,9 @@ fn main() {
     }
     println!(
         "3000 exp_nonpositive: {:.2} us",
-        (cpu() - t) / reps as f64 * 1e6
+        (cpu::thread_cpu_seconds() - t) / reps as f64 * 1e6
     );
-    let t = cpu();
+    let t = cpu::thread_cpu_seconds();
     for _ in 0..reps {
         for (y, &x) in ys.iter_mut().zip(&xs) {
             *y = x.exp();
@@ -62,6 +55,6 @@ fn main() {
     }
     println!(
         "3000 f64::exp: {:.2} us {sink}",
-        (cpu() - t) / reps as f64 * 1e6
+        (cpu::thread_cpu_seconds() - t) / reps as f64 * 1e6
     );
 }

@@ -26,15 +26,28 @@
 //! Every place where the paper is ambiguous is a named interpretation; see
 //! `docs/INTERPRETATIONS.md`.
 
-pub mod biped;
-pub mod cli;
-pub mod cpg;
-pub mod experiment;
+// The optimiser floor: no ODE, no command line.
 pub mod functions;
-pub mod ode;
 pub mod optim;
-pub mod plot;
-pub mod report;
-pub mod sandbox;
 pub mod seed;
 pub mod stats;
+
+// The robot floor (feature `biped`).
+#[cfg(feature = "biped")]
+pub mod biped;
+#[cfg(feature = "biped")]
+pub mod cpg;
+#[cfg(feature = "biped")]
+pub mod ode;
+#[cfg(feature = "biped")]
+pub mod sandbox;
+
+// The experiments floor (feature `cli`).
+#[cfg(feature = "cli")]
+pub mod cli;
+#[cfg(feature = "cli")]
+pub mod experiment;
+#[cfg(feature = "cli")]
+pub mod plot;
+#[cfg(feature = "cli")]
+pub mod report;

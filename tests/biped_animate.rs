@@ -6,6 +6,7 @@
 //!
 //! `NEPSO_GIF_FRAMES=DIR cargo test --test biped_animate` also writes the
 //! first, middle and last frame of each GIF as PNG into DIR, to look at.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::plot::animate::{frame_times, DELAY_CS};
 use std::path::{Path, PathBuf};

@@ -2,6 +2,7 @@
 //! (`BipedProblem::outcomes`, behind `evaluate_batch`) gives every
 //! candidate the outcome of its own sandboxed call, bit for bit, whatever
 //! the number of threads (and so whatever the split into children).
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem, Outcome, Stepper};
 use rand::{Rng, SeedableRng};
 

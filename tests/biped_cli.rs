@@ -1,5 +1,6 @@
 //! Parameter files (TOML and CSV), the gait files' full precision, and the
 //! trajectory / picture outputs.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem, Trajectory};
 use nepso::cli::evaluate::{parse_config, read_params, to_vector};
 use nepso::cpg::{ParamSpace, Tau1Range};

@@ -1,4 +1,5 @@
 //! The Matsuoka oscillator and the CPG network against derived values.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::cpg::oscillator::measure_free;
 use nepso::cpg::{CpgConfig, CpgNetwork, MatsuokaConstants, ParamSpace, Tau1Range};
 

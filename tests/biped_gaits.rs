@@ -1,5 +1,6 @@
 //! The committed gait files do what the interpretations document says:
 //! both walkers reach eq. 28 and walk forward for 10 s; Table 12 stands.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::biped::BipedProblem;
 use nepso::cli::evaluate::{read_params, to_vector};
 use std::path::Path;

@@ -1,5 +1,6 @@
 //! The robot model: Table 1 masses, standing geometry, joint sign
 //! conventions, and that a robot with zero CPG amplitude stands.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::biped::episode::{pd_torque, world_settings};
 use nepso::biped::model::{body, GeomSpec, JointSpec, Robot};
 use nepso::biped::{BipedConfig, BipedProblem};

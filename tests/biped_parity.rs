@@ -1,6 +1,7 @@
 //! The biped built and driven through the safe wrapper and through ODE's C
 //! API (csrc/biped_ref.c, same calls in the same order) gives bit-identical
 //! trajectories for the same torque sequence: the walking gait's own.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::biped::episode::{run_episode_logged, world_settings};
 use nepso::biped::model::Robot;
 use nepso::biped::{BipedConfig, Stepper, Trajectory};

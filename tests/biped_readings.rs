@@ -1,5 +1,6 @@
 //! Each robot reading of issue 9 changes what it should (small, seeded,
 //! in-process episodes of a few seconds).
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem, FallCriterion, Outcome};
 use nepso::cpg::table12::Table12Mapping;
 

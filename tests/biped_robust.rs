@@ -1,5 +1,6 @@
 //! Random parameter vectors from the box and its corners evaluate without
 //! a crash, each to a finite fitness or the documented failure fitness.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem};
 use nepso::cpg::Tau1Range;
 use nepso::optim::Problem;

@@ -1,4 +1,5 @@
 //! The robustness replay and the robust objective.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::biped::robustness::{self, multipliers, perturb, PerturbSpec};
 use nepso::biped::{Aggregate, BipedConfig, BipedProblem};
 use nepso::optim::Problem;

@@ -1,5 +1,6 @@
 //! The joint-error guard `sim.joint_separation_limit`: a coarse step that
 //! lets the links come apart is a failure under the guard, not a gait.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem, Outcome};
 
 /// Canonical PSO's best vector of the screen reading `sim.dt=0.01@paper-fit`

@@ -1,6 +1,7 @@
 //! The robot-readings study on a tiny sweep: readings expand from the
 //! sweep table, each row has the random and Table 12 columns, and the
 //! measurements are deterministic.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::experiment::cpg_study::{self, StudyOptions};
 
 const TINY: &str = r#"

@@ -4,6 +4,7 @@
 //! sandbox children): SIGKILL at several points and resume gives the bytes of
 //! an uninterrupted run; two shards merged equal a whole run; bad scenarios
 //! are refused with the file and the field named.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

@@ -16,6 +16,7 @@
 //! NEPSO_BLESS=1 cargo test --test experiment_golden
 //! git diff tests/golden/
 //! ```
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome, Selection};
 use std::path::{Path, PathBuf};

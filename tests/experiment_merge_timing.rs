@@ -4,6 +4,7 @@
 //! slices' wall-clock times (so the comparison can fail). The scenario is
 //! tests/golden/small.toml with its `timing = false` line removed, so timing
 //! is on unless a command turns it off.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use std::path::Path;
 use std::process::Command;

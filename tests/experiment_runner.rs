@@ -1,6 +1,7 @@
 //! The runner on a private dummy solver (a seeded random search) and problem:
 //! byte-identical outputs whatever the number of threads or slicing, and the
 //! resume guards. Independent of the real solvers.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::{
     self, Experiment, LoadedScenario, ProblemInstance, RunOptions, RunOutcome, Selection,

@@ -1,12 +1,16 @@
 //! Crash isolation: a real ODE assertion inside `sandbox::isolated` kills
 //! only the child; the caller gets `SandboxError::Crashed` naming it.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
+
+#[path = "support/ode_abort.rs"]
+mod ode_abort;
 
 use nepso::ode::{Mass, World};
 use nepso::sandbox::{isolated, run_in_process, SandboxError};
 
 #[test]
 fn a_real_ode_assertion_becomes_a_crashed_error() {
-    let r: Result<u32, SandboxError> = isolated(|| nepso::ode::test_aid::trigger_ode_assertion());
+    let r: Result<u32, SandboxError> = isolated(|| ode_abort::trigger_ode_assertion());
     match r {
         Err(SandboxError::Crashed(why)) => {
             assert!(why.contains("SIGABRT"), "{why}");
@@ -26,7 +30,7 @@ fn a_real_ode_assertion_becomes_a_crashed_error() {
 #[test]
 fn many_crashes_in_a_row_are_all_contained() {
     for _ in 0..5 {
-        let r: Result<(), _> = isolated(|| nepso::ode::test_aid::trigger_ode_assertion());
+        let r: Result<(), _> = isolated(|| ode_abort::trigger_ode_assertion());
         assert!(matches!(r, Err(SandboxError::Crashed(_))));
     }
 }

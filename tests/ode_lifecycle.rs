@@ -1,6 +1,7 @@
 //! Worlds are built and torn down many times without leaks of state or
 //! crashes (teardown order), and a simulation that blows up is stopped by
 //! the divergence check before ODE asserts.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
 use nepso::ode::{DivergenceLimits, Mass, StepError, World};
 use nepso::sandbox::{isolated, SandboxError};

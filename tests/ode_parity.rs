@@ -1,10 +1,11 @@
 //! Parity with ODE's C API: each reference scene runs through the Rust
 //! wrapper and through the C program in `csrc/` (the same ODE calls in the
 //! same order), and the final body states must be bit-identical.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
-use nepso::ode::scenes::{
-    box_on_plane, hinge_chain, legs11, SceneResult, Stepper, CHAIN_LINKS, LEGS11_BODIES,
-};
+#[path = "support/scenes.rs"]
+mod scenes;
+use scenes::{box_on_plane, hinge_chain, legs11, SceneResult, Stepper, CHAIN_LINKS, LEGS11_BODIES};
 
 extern "C" {
     fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;

@@ -1,4 +1,5 @@
 //! Physics checks of the wrapper against closed forms.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
 use nepso::ode::{JointParam, Mass, SurfaceParams, World};
 

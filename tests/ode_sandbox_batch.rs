@@ -1,5 +1,9 @@
 //! `sandbox::isolated_batch`: the results of one `isolated` call per item,
 //! from far fewer child processes.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
+
+#[path = "support/ode_abort.rs"]
+mod ode_abort;
 
 use nepso::sandbox::{isolated, isolated_batch, SandboxError, Workers};
 
@@ -18,7 +22,7 @@ fn run(job: &Job) -> f64 {
     match *job {
         Job::Value(k) => k as f64 * 0.1,
         Job::Panic => panic!("item panics"),
-        Job::OdeAbort => nepso::ode::test_aid::trigger_ode_assertion(),
+        Job::OdeAbort => ode_abort::trigger_ode_assertion(),
         Job::Exit(c) => std::process::exit(c),
         Job::ExitZero => std::process::exit(0),
         Job::NotFinite => f64::NAN,

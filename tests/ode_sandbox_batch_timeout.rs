@@ -1,5 +1,6 @@
 //! The time limit of `sandbox::set_timeout` applies to each item of
 //! `isolated_batch` (own test binary: the limit is process-wide).
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
 use nepso::sandbox::{isolated, isolated_batch, set_timeout, SandboxError};
 use std::time::Duration;

@@ -1,5 +1,6 @@
 //! A child that hangs is killed at the sandbox's time limit (own test
 //! binary: the limit is process-wide).
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
 use nepso::sandbox::{isolated, set_timeout, SandboxError};
 use std::time::{Duration, Instant};

@@ -1,7 +1,10 @@
 //! Separate worlds step on separate threads with results bit-identical to
 //! single-threaded runs; which stepper settings are deterministic.
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
-use nepso::ode::scenes::{box_on_plane, hinge_chain, SceneResult, Stepper};
+#[path = "support/scenes.rs"]
+mod scenes;
+use scenes::{box_on_plane, hinge_chain, SceneResult, Stepper};
 use std::sync::Mutex;
 
 /// Tests that set ODE's global RNG seed must not interleave.

@@ -1,5 +1,6 @@
 //! Bad input to the ODE wrapper gets a Rust error naming the problem, never
 //! an ODE assertion (which would abort this test process).
+#![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
 use nepso::ode::{
     take_messages, JointParam, Mass, MessageKind, OdeError, StepError, SurfaceParams,

@@ -1,5 +1,6 @@
 //! The asynchronous update (`update = "asynchronous"`) against a hand
 //! computation, its ask/tell contract, and paired seeding.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::seeding::start_job;
 use nepso::experiment::Seeding;

@@ -9,6 +9,7 @@
 //! * A valid file with one invalid change drawn from a list (each is invalid
 //!   by construction): always an error that names the changed field.
 //!   The same file with one valid change: accepted.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::biped::BipedProblem;
 use nepso::cli::evaluate::{read_params, to_vector};

@@ -14,6 +14,7 @@
 //!   `scenario.hash` of its results folder.
 //!
 //! A hand edit of a profile that drifts from the study fails here.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::sweep::Sweep;
 use nepso::experiment::LoadedScenario;

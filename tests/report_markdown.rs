@@ -1,6 +1,7 @@
 //! `nepso report` on a tiny hand-made results folder: ranks with ties, the
 //! "NEPSO best?" and "solved" flags, 4-significant-digit numbers, the
 //! cross-table's paper row.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::report::{load_folder, render, ReportOptions};
 use std::path::Path;

@@ -3,6 +3,7 @@
 //! results, then the report's path, its last line; the report exists and
 //! every image and file it links exists; and the verdicts follow the
 //! committed CSVs (a changed copy changes them).
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

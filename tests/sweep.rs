@@ -1,6 +1,7 @@
 //! Sweeps: expansion (product, one at a time, cases, names, errors), the
 //! sharing of identical cells (`effective_options`), the scores on a
 //! hand-made result, and a golden tiny sweep (1 and 2 threads).
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::sweep::report::{self, fit_score};
 use nepso::experiment::sweep::{run_sweep, BaseInfo, Sweep, SweepOptions, SweepResults};

@@ -4,6 +4,7 @@
 //! changes only those fields runs NEPSO alone and borrows the PSOs' runs
 //! from the first reading that has them; a reading that changes a shared
 //! option runs every method; a reading with no job of its own is refused.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::sweep::folders::FolderReading;
 use nepso::experiment::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};

@@ -3,6 +3,7 @@
 //! scenario writes, the score's columns agree with the curves, the table
 //! does not depend on the number of threads, and the confirmation's seed
 //! block shares no seed with the screen's.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::sweep::folders::FolderReading;
 use nepso::experiment::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};

@@ -3,6 +3,7 @@
 //! on a tiny biped search with NEPSO and variant 3 and on a test function;
 //! and the trace has one row per method, run and generation, with NEPSO's
 //! e_best columns filled while eq. (18) is in force.
+#![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::experiment::store::{self, RunRecord};
 use nepso::experiment::{self, Experiment, Job, LoadedScenario, RunOptions, RunOutcome};

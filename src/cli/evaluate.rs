@@ -2,8 +2,8 @@
 
 use crate::biped::robustness::{self, PerturbSpec};
 use crate::biped::{BipedConfig, BipedProblem, Trajectory};
-use crate::plot::{animate, gait as render};
 use crate::cpg::ParamSpace;
+use crate::plot::{animate, gait as render};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 

@@ -21,6 +21,7 @@
 //! parse, hash and run alike.
 
 use crate::biped::BipedConfig;
+pub use crate::optim::start::Seeding;
 use crate::optim::{InterpretationSpec, MethodConfig, Profile, SwarmOptions};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -114,26 +115,6 @@ pub struct ExperimentSection {
     /// content hash at its default, so older output folders stay valid.
     #[serde(default, skip_serializing_if = "Seeding::is_independent")]
     pub seeding: Seeding,
-}
-
-/// How the initial swarm of a run is seeded (`experiment.seeding`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Seeding {
-    /// Each method draws its initial swarm from its own stream
-    /// ([`crate::seed::run_rng`]).
-    #[default]
-    Independent,
-    /// The initial swarm of run r comes from [`crate::seed::init_rng`]
-    /// (scenario seed, run, swarm size, box): methods compared on run r
-    /// start identically, so their differences can be paired.
-    Paired,
-}
-
-impl Seeding {
-    fn is_independent(&self) -> bool {
-        *self == Seeding::Independent
-    }
 }
 
 fn default_true() -> bool {

@@ -75,8 +75,6 @@ mod error;
 mod geom;
 mod init;
 mod joint;
-pub mod scenes;
-pub mod test_aid;
 mod world;
 
 pub use body::{Axis, BodyHandle, Mass, Rotation};

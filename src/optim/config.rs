@@ -47,6 +47,24 @@ impl Algorithm {
     /// All names accepted in scenario files.
     pub const NAMES: &'static str = "canonical, variant1, variant2, variant3, nepso, cmaes, random";
 
+    /// The name a scenario file gives the algorithm (`canonical`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Canonical => "canonical",
+            Algorithm::Variant1 => "variant1",
+            Algorithm::Variant2 => "variant2",
+            Algorithm::Variant3 => "variant3",
+            Algorithm::Nepso => "nepso",
+            Algorithm::Cmaes => "cmaes",
+            Algorithm::Random => "random",
+        }
+    }
+
+    /// The algorithm a scenario name stands for ([`Algorithm::NAMES`]).
+    pub fn from_name(name: &str) -> Option<Algorithm> {
+        Self::ALL.into_iter().find(|a| a.name() == name)
+    }
+
     /// Every algorithm, the paper's five first, then the two baselines.
     pub const ALL: [Algorithm; 7] = [
         Algorithm::Canonical,
@@ -429,6 +447,17 @@ pub fn build_solver(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn algorithm_names_are_the_scenario_names() {
+        for a in Algorithm::ALL {
+            let via_serde: Algorithm = toml::Value::String(a.name().into()).try_into().unwrap();
+            assert_eq!(via_serde, a);
+            assert_eq!(Algorithm::from_name(a.name()), Some(a));
+            assert!(Algorithm::NAMES.contains(a.name()));
+        }
+        assert_eq!(Algorithm::from_name("pso"), None);
+    }
 
     #[test]
     fn method_validation_names_field() {

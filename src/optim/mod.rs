@@ -52,6 +52,7 @@ pub mod random_search;
 pub mod rules;
 pub mod session;
 pub mod solver;
+pub mod start;
 pub mod swarm;
 
 pub use config::{build_solver, Algorithm, ConfigError, MethodConfig};

@@ -506,8 +506,7 @@ mod tests {
 
     #[test]
     fn with_defaults_is_table5_under_paper_fit_and_the_initial_stream_is_paired_seeding() {
-        use crate::experiment::scenario::Seeding;
-        use crate::experiment::seeding::start_job;
+        use crate::optim::start::{start_job, Seeding};
         use rand::SeedableRng;
         let f = by_name("griewank", 5).unwrap();
         let s = Session::with_defaults(

@@ -1,9 +1,11 @@
 //! Reference scenes, built through the wrapper exactly as the C programs in
 //! `csrc/` build them through ODE's C API (same calls, same order), so the
 //! parity tests can demand bit-identical results and the benchmark can
-//! compare like with like. Also handy as small demos.
+//! compare like with like. A test fixture, not the library's API: the tests
+//! and benches include it with `#[path] mod`; each uses a part of it.
+#![allow(dead_code)]
 
-use super::{Mass, StepError, SurfaceParams, World};
+use nepso::ode::{Mass, StepError, SurfaceParams, World};
 
 /// Which stepper a scene uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -178,7 +180,7 @@ pub const LEGS11_BODIES: usize = 11;
 /// benchmark, not the paper's robot. C twin: `nepso_ref_legs11` in
 /// `csrc/legs11.c`.
 pub fn legs11(stepper: Stepper, steps: usize) -> Result<SceneResult, StepError> {
-    use super::{BodyHandle, HingeHandle, OdeError};
+    use nepso::ode::{BodyHandle, HingeHandle, OdeError};
     const GROUND: u64 = 1;
     const ROBOT: u64 = 2;
     let mut w = World::new().map_err(StepError::Invalid)?;

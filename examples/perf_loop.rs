@@ -1,14 +1,17 @@
-//! A loop for a profiler: many runs of one method on Griewank-10D (eq. 25),
-//! 30 particles x 50 generations, as in `benches/optimisers.rs`.
+//! A loop for a profiler (perf, callgrind): many runs of one method on
+//! Griewank-10D (eq. 25), Table 5's 30 particles x 50 generations, under
+//! the literal options, as in `benches/optimisers.rs`; it prints the time
+//! per run and the mean best.
 //!
 //! ```text
-//! cargo build --release --example profile_optimiser
-//! perf record -g target/release/examples/profile_optimiser nepso 2000
-//! valgrind --tool=callgrind target/release/examples/profile_optimiser canonical 200
+//! cargo build --release --example perf_loop
+//! perf record -g target/release/examples/perf_loop nepso 2000
+//! valgrind --tool=callgrind target/release/examples/perf_loop canonical 200
 //! ```
 //!
-//! Methods: `canonical`, `nepso` (e_best per swarm), `nepso-particle`
-//! (e_best per particle), `nepso-async` (asynchronous update). A third
+//! Methods: any algorithm name of a scenario (`canonical`, `variant1`,
+//! `variant2`, `variant3`, `nepso`, `cmaes`, `random`), and `nepso-particle`
+//! (e_best per particle) or `nepso-async` (asynchronous update). A third
 //! argument names another 10-D function (default `griewank-paper`); a cheap
 //! one such as `sphere` leaves mostly the solver's own time to compare.
 
@@ -23,8 +26,6 @@ fn main() {
     let which = args.next().unwrap_or_else(|| "nepso".into());
     let runs: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1000);
     let (alg, options) = match which.as_str() {
-        "canonical" => (Algorithm::Canonical, SwarmOptions::default()),
-        "nepso" => (Algorithm::Nepso, SwarmOptions::default()),
         "nepso-particle" => (
             Algorithm::Nepso,
             SwarmOptions {
@@ -39,10 +40,16 @@ fn main() {
                 ..SwarmOptions::default()
             },
         ),
-        other => {
-            eprintln!("unknown method {other}; use canonical, nepso, nepso-particle, nepso-async");
-            std::process::exit(2);
-        }
+        other => match Algorithm::from_name(other) {
+            Some(a) => (a, SwarmOptions::default()),
+            None => {
+                eprintln!(
+                    "unknown method {other}; use {}, nepso-particle or nepso-async",
+                    Algorithm::NAMES
+                );
+                std::process::exit(2);
+            }
+        },
     };
     let function = args.next().unwrap_or_else(|| "griewank-paper".into());
     let problem = by_name(&function, 10).unwrap_or_else(|e| {
@@ -51,6 +58,7 @@ fn main() {
     });
     let solver = build_solver(&MethodConfig::table5(alg), &options).expect("table 5 is valid");
     let mut sum = 0.0;
+    let t = std::time::Instant::now();
     let (mut xs, mut evals) = (Vec::new(), Vec::new());
     for r in 0..runs {
         let mut rng = run_rng(7, "bench", r);
@@ -62,5 +70,9 @@ fn main() {
         }
         sum += state.progress.best.map_or(0.0, |b| b.evaluation.value);
     }
-    println!("{which}: {runs} runs, mean best {}", sum / runs as f64);
+    println!(
+        "{which}: {runs} runs, {:.1} us per run, mean best {}",
+        t.elapsed().as_secs_f64() * 1e6 / runs as f64,
+        sum / runs as f64
+    );
 }
