@@ -65,3 +65,56 @@ def test_a_non_finite_parameter_is_not_finite_not_missing():
     for bad in [float("nan"), float("inf")]:
         with pytest.raises(ValueError, match=rf"(?i)parameter `{names[0]}` is {bad}, which is not finite"):
             nepso.biped.evaluate(dict(params, **{names[0]: bad}), unchecked=True)
+
+
+# The same limits through the three entry points: the library's message
+# (raised here by the extension), and `nepso check` of a scenario with the
+# same value (the CLI), in the same words (tests/limits_entry_points.rs
+# compares the library and the CLI in Rust).
+ENTRY_CASES = {
+    "swarm-max": ("swarm", 10**6 + 1),
+    "swarm-min": ("swarm", 1),
+    "generations-max": ("generations", 10**7 + 1),
+    "generations-min": ("generations", 0),
+    "k-max": ("k", 10**5 + 1),
+    "k-min": ("k", 0),
+    "m-max": ("m", 10**7 + 1),
+    "m-min": ("m", 0),
+}
+
+
+@pytest.mark.parametrize("case", list(ENTRY_CASES))
+def test_python_and_the_cli_give_the_same_message(case, tmp_path):
+    import nepso
+    from conftest import nepso_bin
+
+    field, value = ENTRY_CASES[case]
+    sizes = {"swarm": 10, "generations": 5, "k": 3, "m": 20}
+    sizes[field] = value
+    with pytest.raises(ValueError) as info:
+        nepso.Optimizer("nepso", [(-1.0, 1.0)] * 3, profile="literal", seed=1, **sizes)
+    py = re.search(rf"field `{field}`: (.*)", str(info.value)).group(1)
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(textwrap.dedent(f"""
+        [experiment]
+        name = "limits"
+        seed = 1
+        runs = 2
+
+        [problem]
+        kind = "function"
+        function = "sphere"
+        dimension = 3
+
+        [[methods]]
+        name = "NEPSO"
+        algorithm = "nepso"
+        swarm = {sizes["swarm"]}
+        generations = {sizes["generations"]}
+        k = {sizes["k"]}
+        m = {sizes["m"]}
+    """))
+    out = subprocess.run([str(nepso_bin()), "check", str(scenario)], capture_output=True, text=True)
+    assert out.returncode != 0, out.stdout
+    cli = re.search(rf"field `methods\[0\]\.{field}`: (.*)", out.stdout).group(1).strip()
+    assert py == cli

@@ -56,7 +56,7 @@ impl PerturbSpec {
                 "rel",
                 format!(
                     "{}; allowed: a number in [0, 1]",
-                    crate::optim::config::got(self.rel)
+                    crate::optim::build::got(self.rel)
                 ),
             ));
         }

@@ -11,13 +11,13 @@
 //! lower.
 
 use super::scenario::{LoadedScenario, ProblemKind, ScenarioError};
-use crate::optim::limits::{dimension_over, method_over, over};
+use crate::optim::limits::{check_dimension, check_method, over, under};
 pub use crate::optim::limits::{
     gib, job_bytes, machine_memory, CURVE_ROW_BYTES, MAX_DIMENSION, MAX_GENERATIONS, MAX_K, MAX_M,
     MAX_SWARM,
 };
 
-/// Maximum of `experiment.runs`.
+/// Maximum of `experiment.runs` (this module owns the run count's limits).
 pub const MAX_RUNS: usize = 1_000_000;
 /// Maximum of the biped's episode length in steps, `biped.sim.t_pre /
 /// biped.sim.dt` (checked by [`crate::biped::SimConfig::steps_over`]).
@@ -27,15 +27,17 @@ pub const MAX_EPISODE_STEPS: f64 = crate::biped::config::MAX_EPISODE_STEPS;
 /// run would need against the machine's.
 pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
     let sc = &s.scenario;
-    if sc.experiment.runs > MAX_RUNS {
-        return Err(s.error("experiment", "runs", over(sc.experiment.runs, MAX_RUNS)));
+    let runs = sc.experiment.runs;
+    if runs == 0 {
+        return Err(s.error("experiment", "runs", under(runs, 1)));
+    }
+    if runs > MAX_RUNS {
+        return Err(s.error("experiment", "runs", over(runs, MAX_RUNS)));
     }
     let dim = match sc.problem.kind {
         ProblemKind::Function => {
             let d = sc.problem.dimension.unwrap_or(1);
-            if let Some(msg) = dimension_over(d) {
-                return Err(s.error("problem", "dimension", msg));
-            }
+            check_dimension(d).map_err(|msg| s.error("problem", "dimension", msg))?;
             d
         }
         ProblemKind::Biped => {
@@ -46,9 +48,7 @@ pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
         }
     };
     for (i, m) in sc.methods.iter().enumerate() {
-        if let Some((field, msg)) = method_over(m) {
-            return Err(s.error(&format!("methods[{i}]"), field, msg));
-        }
+        check_method(m).map_err(|(field, msg)| s.error(&format!("methods[{i}]"), field, msg))?;
     }
     let Some(have) = machine_memory() else {
         return Ok(());
@@ -108,32 +108,69 @@ mod tests {
     }
 
     #[test]
-    fn each_size_field_has_a_maximum() {
+    fn each_size_field_has_a_minimum_and_a_maximum() {
         assert!(LoadedScenario::from_text(Path::new("s.toml"), TEXT.into()).is_ok());
-        for (from, to, field) in [
-            ("runs = 2", "runs = 1000001", "experiment.runs"),
+        for (from, to, field, said) in [
+            (
+                "runs = 2",
+                "runs = 1000001",
+                "experiment.runs",
+                "1000001 is above the maximum 1000000",
+            ),
+            (
+                "runs = 2",
+                "runs = 0",
+                "experiment.runs",
+                "0 is below the minimum 1",
+            ),
             (
                 "dimension = 3",
                 "dimension = 100000000",
                 "problem.dimension",
+                "above the maximum",
             ),
-            ("swarm = 4", "swarm = 10000000000", "methods[0].swarm"),
+            (
+                "dimension = 3",
+                "dimension = 0",
+                "problem.dimension",
+                "below the minimum 1",
+            ),
+            (
+                "swarm = 4",
+                "swarm = 10000000000",
+                "methods[0].swarm",
+                "above the maximum",
+            ),
+            (
+                "swarm = 4",
+                "swarm = 1",
+                "methods[0].swarm",
+                "1 is below the minimum 2",
+            ),
             (
                 "generations = 5",
                 "generations = 10000001",
                 "methods[0].generations",
+                "above the maximum",
             ),
-            ("k = 2", "k = 100001", "methods[0].k"),
-            ("m = 10", "m = 10000001", "methods[0].m"),
+            (
+                "generations = 5",
+                "generations = 0",
+                "methods[0].generations",
+                "below the minimum 1",
+            ),
+            ("k = 2", "k = 100001", "methods[0].k", "above the maximum"),
+            ("k = 2", "k = 0", "methods[0].k", "below the minimum 1"),
+            (
+                "m = 10",
+                "m = 10000001",
+                "methods[0].m",
+                "above the maximum",
+            ),
+            ("m = 10", "m = 0", "methods[0].m", "below the minimum 1"),
         ] {
             let e = err((from, to));
             assert_eq!(e.field, field, "{e}");
-            // scenario.rs checks `runs` itself, with the same maximum.
-            let said = if field == "experiment.runs" {
-                "at most 1000000"
-            } else {
-                "above the maximum"
-            };
             assert!(e.message.contains(said), "{e}");
             assert!(e.line.is_some(), "{e}");
         }

@@ -293,12 +293,6 @@ impl LoadedScenario {
     fn validate(&self) -> Result<(), ScenarioError> {
         let s = &self.scenario;
         validate_name(&s.experiment.name).map_err(|m| self.error("experiment", "name", m))?;
-        if s.experiment.runs == 0 {
-            return Err(self.error("experiment", "runs", "must be at least 1"));
-        }
-        if s.experiment.runs > 1_000_000 {
-            return Err(self.error("experiment", "runs", "must be at most 1000000"));
-        }
         match s.problem.kind {
             ProblemKind::Function => {
                 if s.problem.function.is_none() {
@@ -308,18 +302,13 @@ impl LoadedScenario {
                         "missing: kind = \"function\" needs a function name (e.g. \"rosenbrock\")",
                     ));
                 }
-                match s.problem.dimension {
-                    None => {
-                        return Err(self.error(
-                            "problem",
-                            "dimension",
-                            "missing: kind = \"function\" needs a dimension >= 1",
-                        ))
-                    }
-                    Some(0) => {
-                        return Err(self.error("problem", "dimension", "must be at least 1"))
-                    }
-                    Some(_) => {}
+                // Its range is checked by the limits' owner (`limits::check`).
+                if s.problem.dimension.is_none() {
+                    return Err(self.error(
+                        "problem",
+                        "dimension",
+                        "missing: kind = \"function\" needs a dimension >= 1",
+                    ));
                 }
                 if s.biped.is_some() {
                     return Err(self.error(
@@ -366,9 +355,6 @@ impl LoadedScenario {
                         m.name
                     ),
                 ));
-            }
-            if m.generations == 0 {
-                return Err(self.error(&table, "generations", "must be at least 1"));
             }
         }
         if let Some(paper) = &s.paper {

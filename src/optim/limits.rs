@@ -1,7 +1,11 @@
-//! The upper limits of a run's sizes, checked in one place for every way a
-//! run is built: a scenario (`nepso run`, `nepso check`, sweeps), the
-//! library's [`super::build_solver`] and [`super::session::Session`], and
-//! so the Python package, which builds its runs through `Session`.
+//! The limits of a run's sizes (a method's swarm, generations, K and M, and
+//! the dimension), owned here and checked by one function each for every
+//! way a run is built: a scenario (`nepso run`, `nepso check`, sweeps;
+//! `experiment::limits` calls these), the library's
+//! [`super::build_solver`] and [`super::session::Session`], and so the
+//! Python package, which builds its runs through `Session`. The messages
+//! are the same words whichever way the run came
+//! (`tests/limits_entry_points.rs`, `python/tests/test_limits.py`).
 //!
 //! Each size has a documented maximum (the table is in `docs/running.md`),
 //! so that a typo such as `swarm = 10**12` is refused with the field named
@@ -14,6 +18,8 @@
 
 use super::config::{Algorithm, MethodConfig};
 
+/// Minimum of a method's `swarm` (a swarm needs a neighbour).
+pub const MIN_SWARM: usize = 2;
 /// Maximum of a method's `swarm`.
 pub const MAX_SWARM: usize = 1_000_000;
 /// Maximum of a method's `generations`.
@@ -35,26 +41,87 @@ pub fn over(v: usize, max: usize) -> String {
     format!("{v} is above the maximum {max} (see the limits in docs/running.md)")
 }
 
-/// The first size of `m` above its maximum, as (field, message).
-pub fn method_over(m: &MethodConfig) -> Option<(&'static str, String)> {
-    if m.swarm > MAX_SWARM {
-        return Some(("swarm", over(m.swarm, MAX_SWARM)));
-    }
-    if m.generations > MAX_GENERATIONS {
-        return Some(("generations", over(m.generations, MAX_GENERATIONS)));
-    }
-    if let Some(k) = m.k.filter(|&k| k > MAX_K) {
-        return Some(("k", over(k, MAX_K)));
-    }
-    if let Some(cap) = m.m.filter(|&c| c > MAX_M) {
-        return Some(("m", over(cap, MAX_M)));
-    }
-    None
+/// The message for a size `v` below its minimum `min`.
+pub fn under(v: usize, min: usize) -> String {
+    format!("{v} is below the minimum {min} (see the limits in docs/running.md)")
 }
 
-/// The message when `dim` is above [`MAX_DIMENSION`].
-pub fn dimension_over(dim: usize) -> Option<String> {
-    (dim > MAX_DIMENSION).then(|| over(dim, MAX_DIMENSION))
+/// `v` within `[min, max]`, else its message.
+fn within(v: usize, min: usize, max: usize) -> Result<(), String> {
+    if v < min {
+        Err(under(v, min))
+    } else if v > max {
+        Err(over(v, max))
+    } else {
+        Ok(())
+    }
+}
+
+/// One limit: the field, its range, and who checks it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limit {
+    /// The field, as a method or a scenario names it.
+    pub field: &'static str,
+    /// The smallest value allowed.
+    pub min: usize,
+    /// The largest value allowed.
+    pub max: usize,
+}
+
+/// The limits this module owns, for the docs and the tests that walk them.
+pub const LIMITS: [Limit; 5] = [
+    Limit {
+        field: "swarm",
+        min: MIN_SWARM,
+        max: MAX_SWARM,
+    },
+    Limit {
+        field: "generations",
+        min: 1,
+        max: MAX_GENERATIONS,
+    },
+    Limit {
+        field: "k",
+        min: 1,
+        max: MAX_K,
+    },
+    Limit {
+        field: "m",
+        min: 1,
+        max: MAX_M,
+    },
+    Limit {
+        field: "dimension",
+        min: 1,
+        max: MAX_DIMENSION,
+    },
+];
+
+/// The limit of `field`.
+fn limit(field: &str) -> Limit {
+    *LIMITS
+        .iter()
+        .find(|l| l.field == field)
+        .expect("every checked field has a limit")
+}
+
+/// The sizes of method `m` against their limits: the first one out of
+/// range, as (field, message). The one check of a method's sizes.
+pub fn check_method(m: &MethodConfig) -> Result<(), (&'static str, String)> {
+    let mut sizes = vec![("swarm", m.swarm), ("generations", m.generations)];
+    sizes.extend(m.k.map(|k| ("k", k)));
+    sizes.extend(m.m.map(|c| ("m", c)));
+    for (field, v) in sizes {
+        let l = limit(field);
+        within(v, l.min, l.max).map_err(|msg| (field, msg))?;
+    }
+    Ok(())
+}
+
+/// The dimension against its limits. The one check of a dimension.
+pub fn check_dimension(dim: usize) -> Result<(), String> {
+    let l = limit("dimension");
+    within(dim, l.min, l.max)
 }
 
 /// The bytes one job of `m` holds in `dim` dimensions over `asks`
@@ -126,31 +193,42 @@ mod tests {
     use super::*;
 
     #[test]
-    fn each_size_is_named_with_its_maximum() {
+    fn each_size_is_named_with_its_range() {
         let base = MethodConfig::table5(Algorithm::Nepso);
-        assert_eq!(method_over(&base), None);
-        type Edit = fn(&mut MethodConfig);
-        let cases: [(Edit, &str); 4] = [
-            (|m| m.swarm = MAX_SWARM + 1, "swarm"),
-            (|m| m.generations = MAX_GENERATIONS + 1, "generations"),
-            (|m| m.k = Some(MAX_K + 1), "k"),
-            (|m| m.m = Some(MAX_M + 1), "m"),
+        assert_eq!(check_method(&base), Ok(()));
+        type Edit = fn(&mut MethodConfig, usize);
+        let edits: [(Edit, &str); 4] = [
+            (|m, v| m.swarm = v, "swarm"),
+            (|m, v| m.generations = v, "generations"),
+            (|m, v| m.k = Some(v), "k"),
+            (|m, v| m.m = Some(v), "m"),
         ];
-        for (edit, field) in cases {
-            let mut m = base.clone();
-            edit(&mut m);
-            let (f, msg) = method_over(&m).unwrap();
-            assert_eq!(f, field);
-            assert!(msg.contains("is above the maximum"), "{msg}");
+        for (edit, field) in edits {
+            let l = limit(field);
+            for (v, words) in [
+                (l.max + 1, "is above the maximum"),
+                (l.min - 1, "is below the minimum"),
+            ] {
+                let mut m = base.clone();
+                edit(&mut m, v);
+                let (f, msg) = check_method(&m).unwrap_err();
+                assert_eq!(f, field);
+                assert!(msg.contains(words), "{msg}");
+            }
+            // At either end is allowed.
+            for v in [l.min, l.max] {
+                let mut m = base.clone();
+                edit(&mut m, v);
+                assert_eq!(check_method(&m), Ok(()), "{field} = {v}");
+            }
         }
-        // At the maximum is allowed.
-        let mut m = base.clone();
-        m.swarm = MAX_SWARM;
-        assert_eq!(method_over(&m), None);
-        assert!(dimension_over(MAX_DIMENSION).is_none());
-        assert!(dimension_over(MAX_DIMENSION + 1)
-            .unwrap()
+        assert_eq!(check_dimension(MAX_DIMENSION), Ok(()));
+        assert!(check_dimension(MAX_DIMENSION + 1)
+            .unwrap_err()
             .starts_with("100001 is above the maximum 100000"));
+        assert!(check_dimension(0)
+            .unwrap_err()
+            .starts_with("0 is below the minimum 1"));
     }
 
     #[test]

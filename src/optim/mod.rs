@@ -40,6 +40,7 @@
 //! assert!(state.progress.best.unwrap().evaluation.value < 1e-3);
 //! ```
 
+pub mod build;
 pub mod cmaes;
 pub mod config;
 pub mod float_serde;
@@ -55,7 +56,8 @@ pub mod solver;
 pub mod start;
 pub mod swarm;
 
-pub use config::{build_solver, Algorithm, ConfigError, MethodConfig};
+pub use build::{build_solver, ConfigError};
+pub use config::{Algorithm, MethodConfig};
 pub use options::SwarmOptions;
 pub use problem::{Bounds, BoundsError, Direction, Evaluation, Problem};
 pub use profile::{InterpretationSpec, Profile};

@@ -45,7 +45,8 @@
 //! assert_eq!(Profile::identify(s.options()), Some(Profile::PaperFit));
 //! ```
 
-use super::config::{build_solver, err, Algorithm, ConfigError, MethodConfig};
+use super::build::{build_solver, err, ConfigError};
+use super::config::{Algorithm, MethodConfig};
 use super::limits;
 use super::options::SwarmOptions;
 use super::problem::{Bounds, Direction, Evaluation};
@@ -374,9 +375,7 @@ fn check_size(
     options: &SwarmOptions,
     dim: usize,
 ) -> Result<(), ConfigError> {
-    if let Some(msg) = limits::dimension_over(dim) {
-        return Err(err(method, "dimension", msg));
-    }
+    limits::check_dimension(dim).map_err(|msg| err(method, "dimension", msg))?;
     let asks = options.total_asks(method.generations);
     if let Some((field, msg)) = limits::memory_over(method, dim, asks) {
         return Err(err(method, field, msg));
