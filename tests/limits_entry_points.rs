@@ -37,7 +37,12 @@ fn cli_message(text: &str, field: &str) -> String {
     let i = err
         .find(&key)
         .unwrap_or_else(|| panic!("no `{field}` in: {err}"));
-    err[i + key.len()..].lines().next().unwrap().trim().to_string()
+    err[i + key.len()..]
+        .lines()
+        .next()
+        .unwrap()
+        .trim()
+        .to_string()
 }
 
 /// What the library says when method field `l.field` is `v`.
@@ -106,10 +111,7 @@ fn every_limit_gives_the_same_message_through_the_library_and_the_cli() {
     // The dimension's minimum: the scenario says it in the same words as
     // the owner's check.
     let cli = cli_message(&scenario(0, 10, 5, 3, 20), "problem.dimension");
-    assert_eq!(
-        cli,
-        nepso::optim::limits::check_dimension(0).unwrap_err()
-    );
+    assert_eq!(cli, nepso::optim::limits::check_dimension(0).unwrap_err());
 }
 
 #[test]
@@ -117,7 +119,10 @@ fn the_run_count_has_its_limits_in_one_place() {
     use nepso::experiment::limits::MAX_RUNS;
     for (runs, said) in [
         (0, "0 is below the minimum 1".to_string()),
-        (MAX_RUNS + 1, format!("{} is above the maximum {MAX_RUNS}", MAX_RUNS + 1)),
+        (
+            MAX_RUNS + 1,
+            format!("{} is above the maximum {MAX_RUNS}", MAX_RUNS + 1),
+        ),
     ] {
         let text = scenario(3, 10, 5, 3, 20).replace("runs = 2", &format!("runs = {runs}"));
         let cli = cli_message(&text, "experiment.runs");

@@ -11,6 +11,19 @@ use serde::{Deserialize, Serialize};
 /// step (about 0.5 GB at this length), and one episode of it takes minutes.
 pub const MAX_EPISODE_STEPS: f64 = 1_000_000.0;
 
+/// The most perturbed copies of one replay (`nepso evaluate --perturb N`)
+/// and the most episodes of the robust objective (`biped.robust.episodes`):
+/// each copy is a whole episode (about 0.15 s of CPU at the default 10 s),
+/// so this is about 25 CPU minutes, and a typo of a few digits is refused
+/// instead of running for days.
+pub const MAX_COPIES: usize = 10_000;
+
+/// The message when `n` copies are more than [`MAX_COPIES`]: the one
+/// check of `--perturb` and `robust.episodes`.
+pub fn copies_over(n: usize) -> Option<String> {
+    (n > MAX_COPIES).then(|| crate::optim::limits::over(n, MAX_COPIES))
+}
+
 /// Which ODE stepper advances the world.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -333,7 +346,7 @@ impl BipedConfig {
             ));
         }
         let r = &self.robust;
-        if let Some(msg) = super::robustness::copies_over(r.episodes) {
+        if let Some(msg) = copies_over(r.episodes) {
             return Err(("robust.episodes".into(), msg));
         }
         if !(r.rel.is_finite() && (0.0..=1.0).contains(&r.rel)) {

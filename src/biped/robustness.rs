@@ -15,20 +15,9 @@ use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// The most perturbed copies of one replay (`nepso evaluate --perturb N`)
-/// and the most episodes of the robust objective (`biped.robust.episodes`):
-/// each copy is a whole episode (about 0.15 s of CPU at the default 10 s),
-/// so this is about 25 CPU minutes, and a typo of a few digits is refused
-/// instead of running for days.
-pub const MAX_COPIES: usize = 10_000;
-
-/// The message when `n` copies are more than [`MAX_COPIES`]: the one
-/// check of `--perturb` and `robust.episodes`.
-pub fn copies_over(n: usize) -> Option<String> {
-    (n > MAX_COPIES).then(|| {
-        format!("{n} is above the maximum {MAX_COPIES} (see the limits in docs/running.md)")
-    })
-}
+// The limit of the copies is the configuration's (it owns the biped's
+// limits); the replays check against it.
+pub use super::config::{copies_over, MAX_COPIES};
 
 /// What a replay perturbs and how often.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -10,7 +10,6 @@
 //! more than the machine's physical memory. Every error names the field to
 //! lower.
 
-use super::scenario::{LoadedScenario, ProblemKind, ScenarioError};
 use crate::optim::limits::{check_dimension, check_method, over, under};
 pub use crate::optim::limits::{
     gib, job_bytes, machine_memory, CURVE_ROW_BYTES, MAX_DIMENSION, MAX_GENERATIONS, MAX_K, MAX_M,
@@ -23,43 +22,77 @@ pub const MAX_RUNS: usize = 1_000_000;
 /// biped.sim.dt` (checked by [`crate::biped::SimConfig::steps_over`]).
 pub const MAX_EPISODE_STEPS: f64 = crate::biped::config::MAX_EPISODE_STEPS;
 
-/// Check every size field of `s` against its maximum, then the memory the
-/// run would need against the machine's.
-pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
-    let sc = &s.scenario;
-    let runs = sc.experiment.runs;
+/// A size out of range: where it is (`table`, `key`) and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitError {
+    /// The table of the field, e.g. `methods[1]`.
+    pub table: String,
+    /// The field.
+    pub key: &'static str,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+fn at(table: impl Into<String>, key: &'static str, message: String) -> LimitError {
+    LimitError {
+        table: table.into(),
+        key,
+        message,
+    }
+}
+
+/// What a scenario's sizes are, for [`check`]: the run count, the test
+/// function's dimension (`None` for the biped, whose configuration is
+/// given), the methods and the options.
+#[derive(Debug, Clone, Copy)]
+pub struct Sizes<'a> {
+    /// `experiment.runs`.
+    pub runs: usize,
+    /// `problem.dimension` of a test function.
+    pub dimension: Option<usize>,
+    /// The `[biped]` table.
+    pub biped: Option<&'a crate::biped::BipedConfig>,
+    /// The methods.
+    pub methods: &'a [crate::optim::MethodConfig],
+    /// `[interpretation]`.
+    pub options: &'a crate::optim::SwarmOptions,
+}
+
+/// Check every size field against its limits (each by its owner), then the
+/// memory the run would need against the machine's.
+pub fn check(sc: Sizes<'_>) -> Result<(), LimitError> {
+    let runs = sc.runs;
     if runs == 0 {
-        return Err(s.error("experiment", "runs", under(runs, 1)));
+        return Err(at("experiment", "runs", under(runs, 1)));
     }
     if runs > MAX_RUNS {
-        return Err(s.error("experiment", "runs", over(runs, MAX_RUNS)));
+        return Err(at("experiment", "runs", over(runs, MAX_RUNS)));
     }
-    let dim = match sc.problem.kind {
-        ProblemKind::Function => {
-            let d = sc.problem.dimension.unwrap_or(1);
-            check_dimension(d).map_err(|msg| s.error("problem", "dimension", msg))?;
+    let dim = match (sc.dimension, sc.biped) {
+        (Some(d), _) => {
+            check_dimension(d).map_err(|msg| at("problem", "dimension", msg))?;
             d
         }
-        ProblemKind::Biped => {
-            if let Some(msg) = sc.biped.as_ref().and_then(|b| b.sim.steps_over()) {
-                return Err(s.error("biped.sim", "t_pre", msg));
+        (None, b) => {
+            if let Some(msg) = b.and_then(|b| b.sim.steps_over()) {
+                return Err(at("biped.sim", "t_pre", msg));
             }
             crate::cpg::params::DIM
         }
     };
     for (i, m) in sc.methods.iter().enumerate() {
-        check_method(m).map_err(|(field, msg)| s.error(&format!("methods[{i}]"), field, msg))?;
+        check_method(m).map_err(|(field, msg)| at(format!("methods[{i}]"), field, msg))?;
     }
     let Some(have) = machine_memory() else {
         return Ok(());
     };
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
-    let runs = sc.experiment.runs as f64;
+    let runs = runs as f64;
     // The largest job, times the jobs that run at once (one per core).
     let mut worst: Option<(usize, f64, &'static str)> = None;
     let mut records = 0.0;
     for (i, m) in sc.methods.iter().enumerate() {
-        let asks = sc.interpretation.total_asks(m.generations) as f64;
+        let asks = sc.options.total_asks(m.generations) as f64;
         records += runs * asks * CURVE_ROW_BYTES;
         let (bytes, field) = job_bytes(m, dim, asks);
         if worst.is_none_or(|w| bytes > w.1) {
@@ -77,8 +110,8 @@ pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
             } else {
                 (format!("methods[{i}]"), field)
             };
-            return Err(s.error(
-                &table,
+            return Err(at(
+                table,
                 key,
                 format!(
                     "the run would need about {} of memory ({} job(s) at once of about {} each, \
@@ -87,7 +120,7 @@ pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
                     jobs_at_once,
                     gib(bytes),
                     gib(records),
-                    sc.experiment.runs,
+                    sc.runs,
                     gib(have)
                 ),
             ));
@@ -99,6 +132,7 @@ pub fn check(s: &LoadedScenario) -> Result<(), ScenarioError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::scenario::{LoadedScenario, ScenarioError};
     use std::path::Path;
 
     const TEXT: &str = "[experiment]\nname = \"x\"\nseed = 1\nruns = 2\n\n[problem]\nkind = \"function\"\nfunction = \"sphere\"\ndimension = 3\n\n[[methods]]\nname = \"a\"\nalgorithm = \"nepso\"\nswarm = 4\ngenerations = 5\nk = 2\nm = 10\n";

@@ -369,7 +369,18 @@ impl LoadedScenario {
                 }
             }
         }
-        super::limits::check(self)
+        let dimension = match s.problem.kind {
+            ProblemKind::Function => s.problem.dimension,
+            ProblemKind::Biped => None,
+        };
+        super::limits::check(super::limits::Sizes {
+            runs: s.experiment.runs,
+            dimension,
+            biped: s.biped.as_ref(),
+            methods: &s.methods,
+            options: &s.interpretation,
+        })
+        .map_err(|e| self.error(&e.table, e.key, e.message))
     }
 }
 

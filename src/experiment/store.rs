@@ -34,6 +34,35 @@ pub struct CurveRow {
     pub branch: Option<String>,
 }
 
+/// One generation of the trace of a search's internals (`nepso run
+/// --trace`; the columns are described in [`super::trace`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TraceRow {
+    /// Generations completed.
+    pub generation: usize,
+    /// Evaluations so far.
+    pub evaluations: usize,
+    /// Fraction of the generation's evaluations in eq. 28 (biped).
+    pub eq28_fraction: Option<f64>,
+    /// Fraction with torso_x of at least [`super::trace::MOVING_METRES`] (biped).
+    pub moving_fraction: Option<f64>,
+    /// Mean RMS normalised distance of the evaluated positions to their
+    /// centroid.
+    pub diversity: Option<f64>,
+    /// Whether NEPSO moved with an e_best (eq. 18) this generation.
+    pub eq18: bool,
+    /// RMS normalised distance from e_best to gbest.
+    pub ebest_to_gbest: Option<f64>,
+    /// RMS normalised distance from e_best to its nearest repository entry.
+    pub ebest_to_nearest_entry: Option<f64>,
+    /// e_best's kernel estimate.
+    pub ebest_estimate: Option<f64>,
+    /// e_best's value, evaluated outside the search.
+    pub ebest_true: Option<f64>,
+    /// The tag of that evaluation.
+    pub ebest_branch: Option<String>,
+}
+
 /// An unfinished job, after its latest generation.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Checkpoint {
@@ -56,7 +85,7 @@ pub struct Checkpoint {
     /// The trace rows so far (`--trace`; absent otherwise, so an untraced
     /// checkpoint is byte for byte what it was before the trace existed).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub trace: Vec<super::trace::TraceRow>,
+    pub trace: Vec<TraceRow>,
 }
 
 /// A finished job.
@@ -81,7 +110,7 @@ pub struct RunRecord {
     pub elapsed_us: u64,
     /// One trace row per generation (`--trace`; absent otherwise).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub trace: Vec<super::trace::TraceRow>,
+    pub trace: Vec<TraceRow>,
 }
 
 /// The paths of an output folder.

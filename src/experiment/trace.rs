@@ -20,40 +20,12 @@
 //!   `ebest_true` and `ebest_branch` (its evaluation).
 
 use super::setup::ProblemInstance;
+pub use super::store::TraceRow;
 use crate::optim::{Evaluation, InnerState, SolverState};
-use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 
 /// The torso displacement that counts as moving in `moving_fraction` (m).
 pub const MOVING_METRES: f64 = 0.5;
-
-/// One generation of the trace.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TraceRow {
-    /// Generations completed.
-    pub generation: usize,
-    /// Evaluations so far.
-    pub evaluations: usize,
-    /// Fraction of the generation's evaluations in eq. 28 (biped).
-    pub eq28_fraction: Option<f64>,
-    /// Fraction with torso_x of at least [`MOVING_METRES`] (biped).
-    pub moving_fraction: Option<f64>,
-    /// Mean RMS normalised distance of the evaluated positions to their
-    /// centroid.
-    pub diversity: Option<f64>,
-    /// Whether NEPSO moved with an e_best (eq. 18) this generation.
-    pub eq18: bool,
-    /// RMS normalised distance from e_best to gbest.
-    pub ebest_to_gbest: Option<f64>,
-    /// RMS normalised distance from e_best to its nearest repository entry.
-    pub ebest_to_nearest_entry: Option<f64>,
-    /// e_best's kernel estimate.
-    pub ebest_estimate: Option<f64>,
-    /// e_best's value, evaluated outside the search.
-    pub ebest_true: Option<f64>,
-    /// The tag of that evaluation.
-    pub ebest_branch: Option<String>,
-}
 
 /// What the trace gathers during one generation (its asks and evaluations).
 #[derive(Debug, Default)]

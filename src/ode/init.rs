@@ -15,7 +15,7 @@ use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
-use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU32, Ordering};
 use std::sync::Once;
 
 static INIT: Once = Once::new();
@@ -25,6 +25,17 @@ pub const MESSAGES_KEPT: usize = 64;
 
 /// File descriptor that receives fatal ODE text (debug/error), or -1.
 static FATAL_FD: AtomicI32 = AtomicI32::new(-1);
+
+/// The id of the next world (every world's handles carry it, so a handle
+/// of another world is refused). Process-global state of the binding, as
+/// the ODE globals below are: a sandbox child saves and restores it between
+/// evaluations ([`EvaluationState`]).
+static NEXT_WORLD_ID: AtomicU32 = AtomicU32::new(1);
+
+/// A fresh world id.
+pub(crate) fn take_world_id() -> u32 {
+    NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed)
+}
 
 /// Serialises every use of ODE's one process-global random number generator
 /// (`dRandSetSeed`, `dRandGetSeed` and `dWorldQuickStep` with more than 8
@@ -164,7 +175,7 @@ impl EvaluationState {
             // SAFETY: reads a plain global; serialised by RNG_LOCK.
             seed: unsafe { ode_sys::dRandGetSeed() },
             messages: MESSAGES.with(|m| m.borrow().clone()),
-            next_world_id: super::world::next_world_id(),
+            next_world_id: NEXT_WORLD_ID.load(Ordering::Relaxed),
         }
     }
 
@@ -174,7 +185,7 @@ impl EvaluationState {
         // SAFETY: writes a plain global; serialised by RNG_LOCK.
         unsafe { ode_sys::dRandSetSeed(self.seed) };
         MESSAGES.with(|m| m.borrow_mut().clone_from(&self.messages));
-        super::world::set_next_world_id(self.next_world_id);
+        NEXT_WORLD_ID.store(self.next_world_id, Ordering::Relaxed);
     }
 }
 

@@ -9,7 +9,6 @@ use super::init::{init, RNG_LOCK};
 use ode_sys as sys;
 use std::cell::Cell;
 use std::os::raw::c_int;
-use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Which collision space the world uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -49,20 +48,6 @@ impl Default for DivergenceLimits {
             max_angular_velocity: 1e4,
         }
     }
-}
-
-static NEXT_WORLD_ID: AtomicU32 = AtomicU32::new(1);
-
-/// The id the next world gets (saved by a sandbox child between
-/// evaluations, see `init::EvaluationState`).
-pub(crate) fn next_world_id() -> u32 {
-    NEXT_WORLD_ID.load(Ordering::Relaxed)
-}
-
-/// Set the id the next world gets (only in a single-threaded sandbox child,
-/// where no world is alive).
-pub(crate) fn set_next_world_id(id: u32) {
-    NEXT_WORLD_ID.store(id, Ordering::Relaxed);
 }
 
 thread_local! {
@@ -143,7 +128,7 @@ impl World {
         let mut w = unsafe {
             let world = sys::dWorldCreate();
             World {
-                id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed),
+                id: super::init::take_world_id(),
                 world,
                 space: std::ptr::null_mut(),
                 contact_group: std::ptr::null_mut(),

@@ -7,8 +7,8 @@
 
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::Draws;
+use super::solver::{sanitize, update_progress};
 use super::solver::{InnerState, Progress, Solver, SolverState};
-use super::swarm::{sanitize, update_progress};
 use crate::seed::SearchRng;
 use nalgebra::{DMatrix, SymmetricEigen};
 use rand::Rng;

@@ -3,8 +3,8 @@
 
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::Draws;
+use super::solver::update_progress;
 use super::solver::{InnerState, Progress, Solver, SolverState};
-use super::swarm::update_progress;
 use crate::seed::SearchRng;
 use serde::{Deserialize, Serialize};
 

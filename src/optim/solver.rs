@@ -30,6 +30,71 @@ pub struct Progress {
     pub best: Option<BestSoFar>,
 }
 
+/// A non-finite value becomes [`Direction::worst`].
+#[inline]
+pub fn sanitize(v: f64, direction: Direction) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        direction.worst()
+    }
+}
+
+/// Update the best-so-far of `progress` with generation `positions` (flat,
+/// particle-major) and their evaluations, and count them.
+pub fn update_progress(
+    progress: &mut Progress,
+    direction: Direction,
+    dim: usize,
+    positions: &[f64],
+    evaluations: &[Evaluation],
+) {
+    progress.generation += 1;
+    progress.evaluations += evaluations.len();
+    for (i, e) in evaluations.iter().enumerate() {
+        let value = sanitize(e.value, direction);
+        let better = match &progress.best {
+            None => true,
+            Some(b) => direction.better(value, b.evaluation.value),
+        };
+        // Only an improvement copies (the position and the tag).
+        if better {
+            let position = &positions[i * dim..(i + 1) * dim];
+            match &mut progress.best {
+                Some(b) => {
+                    b.position.clear();
+                    b.position.extend_from_slice(position);
+                    b.evaluation.value = value;
+                    b.evaluation.tag.clone_from(&e.tag);
+                }
+                None => {
+                    progress.best = Some(BestSoFar {
+                        position: position.to_vec(),
+                        evaluation: Evaluation {
+                            value,
+                            tag: e.tag.clone(),
+                        },
+                    })
+                }
+            }
+        }
+    }
+}
+
+/// [`update_progress`] for the evaluations of one particle `x`: counted at
+/// once, but the generation advances only when `completes_generation`.
+pub fn update_progress_partial(
+    progress: &mut Progress,
+    direction: Direction,
+    x: &[f64],
+    evaluations: &[Evaluation],
+    completes_generation: bool,
+) {
+    let before = progress.generation;
+    update_progress(progress, direction, x.len(), x, evaluations);
+    progress.generation = before + usize::from(completes_generation);
+}
+
 /// A search algorithm. Implementations are stateless; everything that
 /// changes lives in [`SolverState`], which serialises for checkpoints.
 pub trait Solver: Send + Sync {
@@ -69,6 +134,12 @@ pub struct SolverState {
 }
 
 /// Algorithm-specific state.
+///
+/// The one circle of the house on purpose (ARCHITECTURE.md): this enum
+/// names each solver's state, so this file imports `swarm.rs`, `cmaes.rs`
+/// and `random_search.rs`, which implement [`Solver`] from here. An enum,
+/// not a `Box<dyn Any>`, so that a checkpoint is plain serde data and a
+/// solver given a foreign state fails loudly.
 // One state per run: the size difference between variants does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
