@@ -22,17 +22,9 @@ use std::time::Instant;
 #[path = "support/cpu.rs"]
 mod cpu;
 
-extern "C" {
-    fn nepso_ref_biped(
-        flat: *const f64,
-        flat_len: i64,
-        torques: *const f64,
-        steps: i32,
-        quick_iters: i32,
-        dt: f64,
-        out_states: *mut f64,
-    ) -> i64;
-}
+#[path = "../tests/support/csrc.rs"]
+mod csrc;
+use csrc::nepso_ref_biped;
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));

@@ -9,17 +9,9 @@ use nepso::cli::evaluate::{read_params, to_vector};
 use nepso::cpg::ParamSpace;
 use std::path::Path;
 
-extern "C" {
-    fn nepso_ref_biped(
-        flat: *const f64,
-        flat_len: i64,
-        torques: *const f64,
-        steps: i32,
-        quick_iters: i32,
-        dt: f64,
-        out_states: *mut f64,
-    ) -> i64;
-}
+#[path = "support/csrc.rs"]
+mod csrc;
+use csrc::nepso_ref_biped;
 
 fn walker(t_pre: f64, stepper: Stepper) -> (BipedConfig, Vec<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gaits/walker-es-seed3.toml");

@@ -8,8 +8,8 @@ use nepso::experiment::{
 };
 use nepso::optim::config::Algorithm;
 use nepso::optim::{
-    build_solver, BestSoFar, Bounds, Direction, Evaluation, MethodConfig, Problem, Progress,
-    Solver, SolverState, SwarmOptions,
+    build_solver, BestSoFar, Bounds, Direction, Evaluation, MethodConfig, Progress, Solver,
+    SolverState, SwarmOptions,
 };
 use nepso::seed::SearchRng;
 use rand::Rng;
@@ -19,19 +19,9 @@ use std::path::Path;
 /// below ignore them; the scenario must still parse).
 const METHOD_FIELDS: &str = "algorithm = \"random\"\nswarm = 4\ngenerations = 6\n";
 
-struct Sphere(Bounds);
-
-impl Problem for Sphere {
-    fn bounds(&self) -> &Bounds {
-        &self.0
-    }
-    fn direction(&self) -> Direction {
-        Direction::Minimize
-    }
-    fn cost(&self, x: &[f64]) -> f64 {
-        x.iter().map(|v| v * v).sum()
-    }
-}
+#[path = "support/sphere.rs"]
+mod sphere;
+use sphere::Sphere;
 
 /// Uniform random search, 4 positions a generation. It draws from the rng in
 /// both `ask` and `tell`, so a resume that lost the stream would show.

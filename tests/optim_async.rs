@@ -81,18 +81,9 @@ fn asynchronous_update_by_hand() {
     }
 }
 
-struct Sphere(Bounds);
-impl Problem for Sphere {
-    fn bounds(&self) -> &Bounds {
-        &self.0
-    }
-    fn direction(&self) -> Direction {
-        Direction::Minimize
-    }
-    fn cost(&self, x: &[f64]) -> f64 {
-        x.iter().map(|v| v * v).sum()
-    }
-}
+#[path = "support/sphere.rs"]
+mod sphere;
+use sphere::Sphere;
 
 /// Under `asynchronous` an ask returns one position, a generation is N
 /// ask/tell pairs, and the budget is the same number of evaluations.

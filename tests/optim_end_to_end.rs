@@ -7,16 +7,6 @@ use nepso::optim::options::InitialSwarm;
 use nepso::optim::{build_solver, run_to_end, MethodConfig, SwarmOptions};
 use nepso::seed::run_rng;
 
-const ALL: [Algorithm; 7] = [
-    Algorithm::Canonical,
-    Algorithm::Variant1,
-    Algorithm::Variant2,
-    Algorithm::Variant3,
-    Algorithm::Nepso,
-    Algorithm::Cmaes,
-    Algorithm::Random,
-];
-
 fn best_on(alg: Algorithm, func: &str, dim: usize, gens: usize, seed: u64) -> f64 {
     let mut m = MethodConfig::table5(alg);
     m.generations = gens;
@@ -43,7 +33,7 @@ fn gaussian_swarms_converge_on_sphere() {
 
 #[test]
 fn same_seed_same_state_for_every_method() {
-    for alg in ALL {
+    for alg in Algorithm::ALL {
         let mut m = MethodConfig::table5(alg);
         m.generations = 8;
         let solver = build_solver(&m, &SwarmOptions::default()).unwrap();

@@ -1,7 +1,6 @@
 //! `nepso reproduce`: every scenario of `scenarios/quick/` or `scenarios/`.
 
 use super::inspect::toml_files;
-use super::run::parse_secs;
 use crate::experiment::{self, outputs, Experiment, LoadedScenario, RunOptions, RunOutcome};
 use anyhow::Result;
 use std::path::PathBuf;
@@ -18,23 +17,12 @@ pub struct ReproduceArgs {
     /// The scenario folder.
     #[arg(long, default_value = "scenarios")]
     pub dir: PathBuf,
-    /// Worker threads [default: all cores].
-    #[arg(long)]
-    pub threads: Option<usize>,
     /// Discard earlier results instead of resuming them.
     #[arg(long)]
     pub force: bool,
-    /// No progress display.
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// Checkpoint a job at most every SECS seconds instead of after every
-    /// generation (fewer fsyncs for cheap test functions; a kill then redoes
-    /// at most SECS of work, with the same results).
-    #[arg(long, value_name = "SECS", default_value_t = 0.0, value_parser = parse_secs)]
-    pub checkpoint_secs: f64,
-    /// Leave `mean_time_us` empty.
-    #[arg(long)]
-    pub no_timing: bool,
+    /// How the jobs run.
+    #[command(flatten)]
+    pub flags: super::run::RunFlags,
     /// Write the results under this folder (each scenario into
     /// `<root>/<experiment.name>/`).
     #[arg(long, default_value = "results")]
@@ -77,15 +65,15 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     for (exp, file) in exps.iter().zip(&files) {
         let opts = RunOptions {
             out: args.out_root.join(&exp.scenario().experiment.name),
-            threads: args.threads,
+            threads: args.flags.threads,
             resume: !args.force,
             force: args.force,
             selection: Default::default(),
-            quiet: args.quiet,
-            timing: !args.no_timing,
+            quiet: args.flags.quiet,
+            timing: !args.flags.no_timing,
             generation_delay: None,
             trace: false,
-            checkpoint_interval: Duration::from_secs_f64(args.checkpoint_secs),
+            checkpoint_interval: Duration::from_secs_f64(args.flags.checkpoint_secs),
         };
         eprintln!("== {} -> {}", file.display(), opts.out.display());
         match experiment::run(exp, &opts)? {

@@ -16,10 +16,9 @@ pub struct RunArgs {
     /// Output folder [default: results/<experiment.name>].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads for the (method, run) jobs and the evaluations
-    /// [default: all cores]. The CSVs do not depend on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// How the jobs run.
+    #[command(flatten)]
+    pub flags: RunFlags,
     /// Continue an interrupted run from the checkpoints and records in the
     /// output folder (refused if the scenario's content changed).
     #[arg(long, conflicts_with = "force")]
@@ -34,6 +33,26 @@ pub struct RunArgs {
     /// robin; join the shards' folders with `nepso merge`.
     #[arg(long, value_name = "i/n", value_parser = parse_shard)]
     pub shard: Option<Selection>,
+    /// Also trace the swarm's internals per generation into `trace.csv`
+    /// and `trace.svg/.png`: the fraction of each generation in eq. 28 and
+    /// moving (biped), the swarm's diversity, and NEPSO's e_best (its
+    /// distances to gbest and to the nearest repository entry, its kernel
+    /// estimate and its true value, evaluated outside the search). Changes
+    /// no other output; costs one extra evaluation per NEPSO generation.
+    #[arg(long)]
+    pub trace: bool,
+    /// Test hook: sleep this many milliseconds after every generation.
+    #[arg(long, hide = true)]
+    pub generation_delay_ms: Option<u64>,
+}
+
+/// How the jobs of `nepso run` and `nepso reproduce` run.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunFlags {
+    /// Worker threads for the (method, run) jobs and the evaluations
+    /// [default: all cores]. The CSVs do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
     /// No progress display (it is also off when stderr is not a terminal).
     #[arg(long, short)]
     pub quiet: bool,
@@ -46,17 +65,6 @@ pub struct RunArgs {
     /// number), so that summary.csv is byte-stable.
     #[arg(long)]
     pub no_timing: bool,
-    /// Also trace the swarm's internals per generation into `trace.csv`
-    /// and `trace.svg/.png`: the fraction of each generation in eq. 28 and
-    /// moving (biped), the swarm's diversity, and NEPSO's e_best (its
-    /// distances to gbest and to the nearest repository entry, its kernel
-    /// estimate and its true value, evaluated outside the search). Changes
-    /// no other output; costs one extra evaluation per NEPSO generation.
-    #[arg(long)]
-    pub trace: bool,
-    /// Test hook: sleep this many milliseconds after every generation.
-    #[arg(long, hide = true)]
-    pub generation_delay_ms: Option<u64>,
 }
 
 /// The default output folder of a scenario.
@@ -72,15 +80,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let exp = Experiment::build(loaded)?;
     let opts = RunOptions {
         out,
-        threads: args.threads,
+        threads: args.flags.threads,
         resume: args.resume,
         force: args.force,
         selection: args.runs.or(args.shard).unwrap_or_default(),
-        quiet: args.quiet,
-        timing: !args.no_timing,
+        quiet: args.flags.quiet,
+        timing: !args.flags.no_timing,
         generation_delay: args.generation_delay_ms.map(Duration::from_millis),
         trace: args.trace,
-        checkpoint_interval: Duration::from_secs_f64(args.checkpoint_secs),
+        checkpoint_interval: Duration::from_secs_f64(args.flags.checkpoint_secs),
     };
     let outcome = experiment::run(&exp, &opts)?;
     report(&exp, &opts, &args.scenario, outcome)

@@ -759,21 +759,8 @@ fn read_until_eof_or_deadline(fd: c_int, pid: libc::pid_t) -> Result<Vec<u8>, Re
             unsafe { libc::kill(pid, libc::SIGKILL) };
             return Err(ReadError::TimedOut(limit));
         }
-        let mut pfd = libc::pollfd {
-            fd,
-            events: libc::POLLIN,
-            revents: 0,
-        };
-        // SAFETY: one valid pollfd.
-        let r = unsafe { libc::poll(&mut pfd, 1, left.min(i32::MAX as u64) as c_int) };
-        if r < 0 {
-            let e = std::io::Error::last_os_error();
-            if e.raw_os_error() == Some(libc::EINTR) {
-                continue;
-            }
-            return Err(ReadError::Io(e));
-        }
-        if r == 0 {
+        // A timeout or a signal: look at the clock again.
+        if !poll_readable(fd, left)? {
             continue;
         }
         // SAFETY: `buf` is writable for its length.

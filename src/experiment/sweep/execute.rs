@@ -10,7 +10,6 @@
 //! not depend on the number of threads or on the order of the work.
 
 use super::expand::{ReadingSpec, Sweep};
-use crate::experiment::scenario::ScenarioError;
 use crate::experiment::seeding::{job_key, start_job};
 use crate::experiment::setup::Experiment;
 use crate::experiment::store;
@@ -96,17 +95,7 @@ struct Job {
 pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
     let mut readings = sweep.readings()?;
     if let Some(only) = &opts.only {
-        for name in only {
-            if !readings.iter().any(|r| &r.name == name) {
-                return Err(ScenarioError {
-                    file: sweep.path.clone(),
-                    field: "sweep".into(),
-                    line: None,
-                    message: format!("no reading of this sweep is named `{name}`"),
-                }
-                .into());
-            }
-        }
+        sweep.check_names(only)?;
         readings.retain(|r| only.contains(&r.name));
     }
     let nb = sweep.bases.len();

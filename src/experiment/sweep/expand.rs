@@ -389,6 +389,22 @@ impl Sweep {
         Ok(out)
     }
 
+    /// Every name in `names` is a reading of this sweep (`--reading`).
+    pub fn check_names(&self, names: &[String]) -> Result<(), ScenarioError> {
+        let readings = self.readings()?;
+        match names
+            .iter()
+            .find(|n| !readings.iter().any(|r| &r.name == *n))
+        {
+            Some(name) => Err(error(
+                &self.path,
+                "sweep",
+                format!("no reading of this sweep is named `{name}`"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// A `LABEL:` prefix must name a base.
     fn check_label(&self, key: &str, field: &str) -> Result<(), ScenarioError> {
         if let Some((label, _)) = key.split_once(':') {

@@ -121,17 +121,7 @@ pub fn folder_readings(
     }
     let all = sweep.readings()?;
     if let Some(only) = only {
-        for name in only {
-            if !all.iter().any(|r| &r.name == name) {
-                return Err(ScenarioError {
-                    file: sweep.path.clone(),
-                    field: "sweep".into(),
-                    line: None,
-                    message: format!("no reading of this sweep is named `{name}`"),
-                }
-                .into());
-            }
-        }
+        sweep.check_names(only)?;
     }
     // The job of every (reading, method), and which reading runs it first:
     // over every reading of the sweep, so that `only` does not change who
