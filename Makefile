@@ -15,17 +15,24 @@ deps:
 reproduce: deps
 	cargo run --release -- reproduce --quick
 
-# The test suite: formatting, lints, the API docs without a warning, and
-# every test of the workspace.
+# The test suite: formatting, lints (both feature sets), the API docs
+# without a warning, every test of the workspace, the optimiser floor alone
+# (no ODE), the Python package's tests, and a real one-node Slurm run of the
+# documented job array. One profile for all of it (`test`: the tests, the
+# Python extension and the Slurm binary share the dependencies' builds);
+# each step's wall time goes to target/step-times.txt.
+T := bash scripts/timed.sh
 test: deps
-	cargo fmt --all -- --check
-	cargo clippy --workspace --all-targets -- -D warnings
-	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
-	cargo test --workspace
-	cargo fmt --manifest-path python/Cargo.toml -- --check
-	cargo clippy --manifest-path python/Cargo.toml -- -D warnings
-	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --manifest-path python/Cargo.toml --quiet
-	NEPSO_BIN=target/debug/nepso $(MAKE) --no-print-directory pytest
+	@rm -f target/step-times.txt
+	$(T) fmt cargo fmt --all -- --check
+	$(T) clippy cargo clippy --workspace --all-targets -- -D warnings
+	$(T) clippy-optimiser cargo clippy --no-default-features --all-targets -- -D warnings
+	$(T) doc env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
+	$(T) tests cargo test --workspace
+	$(T) tests-optimiser cargo test --no-default-features
+	$(T) pytest env NEPSO_BIN=target/debug/nepso MATURIN_PROFILE="--profile test" $(MAKE) --no-print-directory pytest
+	$(T) slurm env NEPSO_BIN=target/debug/nepso bash scripts/slurm-smoke.sh
+	@echo "step times (s):" && cat target/step-times.txt
 
 # The venv: maturin, numpy, pytest from PyPI.
 $(VENV)/.ready: python/pyproject.toml
@@ -48,9 +55,10 @@ python: $(VENV)/.ready
 pytest: python
 	$(PY) -m pytest -q -m "not slow" python/tests
 
-# A real Slurm run of docs/running.md's job array: a one-node cluster on this
-# machine (as root; installs slurm-wlm and munge where missing), 3 shards of
-# the quick CPG search, a SIGKILL and requeue, the merge, a byte comparison.
+# The Slurm run alone (also the last step of `make test`): a one-node
+# cluster on this machine (as root; installs slurm-wlm and munge where
+# missing), 3 shards of the quick CPG search, a SIGKILL and requeue, the
+# merge, a byte comparison. Builds the release binary it runs.
 test-slurm: deps
 	bash scripts/slurm-smoke.sh
 

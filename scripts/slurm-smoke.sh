@@ -18,8 +18,10 @@
 #    and on failure (trap). On failure the scratch folder and logs are kept.
 #
 # Usage: bash scripts/slurm-smoke.sh      (or: make test-slurm)
-# Environment: NEPSO_SLURM_PORT (slurmctld port, default 16817; slurmd uses
-# the next one), NEPSO_SLURM_TIMEOUT (seconds to wait for the jobs, 900).
+# Environment: NEPSO_BIN (the nepso binary to run; default: build the
+# release one), NEPSO_SLURM_PORT (slurmctld port, default 16817; slurmd
+# uses the next one), NEPSO_SLURM_TIMEOUT (seconds to wait for the jobs,
+# 900).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
@@ -43,9 +45,16 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 
-# The `nepso` the sbatch files call.
-cargo build --release --quiet --bin nepso
-export PATH="$repo/target/release:$PATH"
+# The `nepso` the sbatch files call: NEPSO_BIN (`make test` passes the one
+# its tests built), else the release build.
+if [ -n "${NEPSO_BIN:-}" ]; then
+  bin_dir=$(cd "$(dirname "$NEPSO_BIN")" && pwd)
+  [ -x "$bin_dir/nepso" ] || { say "NEPSO_BIN=$NEPSO_BIN is not an executable nepso"; exit 1; }
+else
+  cargo build --release --quiet --bin nepso
+  bin_dir=$repo/target/release
+fi
+export PATH="$bin_dir:$PATH"
 
 # --- 2. the cluster ---------------------------------------------------------
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/nepso-slurm.XXXXXX")

@@ -249,11 +249,14 @@ fn malformed_scenarios_name_the_file_and_the_field() {
     // Out of range, caught after parsing.
     let e = check_error(t, |x| x.replace("runs = 3", "runs = 0"));
     assert!(
-        e.contains("experiment.runs") && e.contains("at least 1"),
+        e.contains("experiment.runs") && e.contains("0 is below the minimum 1"),
         "{e}"
     );
     let e = check_error(t, |x| x.replacen("swarm = 8", "swarm = 1", 1));
-    assert!(e.contains("methods[0].swarm") && e.contains(">= 2"), "{e}");
+    assert!(
+        e.contains("methods[0].swarm") && e.contains("1 is below the minimum 2"),
+        "{e}"
+    );
     // Unknown names.
     let e = check_error(t, |x| x.replace("\"variant3\"", "\"variant4\""));
     assert!(
