@@ -4,24 +4,24 @@
 //! Search for a Biped Walking Robot Using Nonparametric Estimation Based
 //! Particle Swarm Optimization*, in Rust on the Open Dynamics Engine.
 //!
-//! The crate is organised by concern, one folder each:
+//! The crate has three floors (ARCHITECTURE.md); each imports only from
+//! the floors below it:
 //!
-//! * [`ode`]: the safe wrapper over the `ode-sys` bindings (no raw pointer
-//!   leaves it);
-//! * [`sandbox`]: runs one evaluation in a child process so that an ODE
-//!   assertion (which aborts) costs that evaluation only;
-//! * [`optim`]: problems, the shared swarm core, the five velocity rules
-//!   (canonical PSO, variants 1–3, NEPSO) and context baselines;
-//! * [`functions`]: the paper's test functions (eqs. 23–26) and a few more;
-//! * [`cpg`]: the Matsuoka oscillator network (eqs. 1–7) and the named CPG
-//!   parameter vector (Tables 2–3);
-//! * [`biped`]: the 10-DOF biped of Table 1, PD control (eq. 8) and the
-//!   two-stage fitness (eqs. 27–28);
-//! * [`experiment`]: scenario files, seeded runs, checkpoints, CSV outputs,
-//!   sharding and merging;
-//! * [`plot`]: the convergence figures;
-//! * [`seed`]: how every random stream is derived from a scenario seed;
-//! * [`stats`]: descriptive and paired statistics (Wilcoxon signed-rank).
+//! 1. **the optimiser**, always built: [`seed`] (every random stream a
+//!    pure function of the scenario seed), [`stats`], [`optim`] (problems,
+//!    the ask/tell solvers, the one swarm core with its five velocity rules,
+//!    the context baselines, the size limits) and [`functions`] (the paper's
+//!    test functions). `cargo build --no-default-features` is this floor
+//!    alone: no ODE, no command line.
+//! 2. **the robot**, feature `biped`: `ode` (the safe wrapper over the
+//!    `ode-sys` bindings; no raw pointer leaves it), `sandbox` (evaluations
+//!    in child processes, so an ODE abort costs one evaluation), `cpg` (the
+//!    Matsuoka network, eqs. 1–7, and the named parameter vector) and
+//!    `biped` (the 10-DOF biped of Table 1, PD control, the two-stage
+//!    fitness).
+//! 3. **the experiments**, feature `cli` (the default): `plot`,
+//!    `experiment` (scenario files, seeded runs, checkpoints, CSV outputs,
+//!    sweeps), `report` and `cli`.
 //!
 //! Every place where the paper is ambiguous is a named interpretation; see
 //! `docs/INTERPRETATIONS.md`.

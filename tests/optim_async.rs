@@ -8,7 +8,8 @@ use nepso::optim::config::Algorithm;
 use nepso::optim::options::{UpdateOrder, VelocityClamp};
 use nepso::optim::problem::{Bounds, Direction};
 use nepso::optim::rules::FixedDraws;
-use nepso::optim::swarm::{Rule, SwarmSolver, SwarmState};
+use nepso::optim::rules::Rule;
+use nepso::optim::swarm::{SwarmSolver, SwarmState};
 use nepso::optim::{build_solver, InnerState, MethodConfig, Problem, SwarmOptions};
 
 fn options(update: UpdateOrder) -> SwarmOptions {

@@ -5,7 +5,8 @@ use nepso::optim::options::{
     BoundHandling, EBest, NepsoRule, Sampling, SwarmOptions, VelocityClamp,
 };
 use nepso::optim::problem::{Bounds, Direction};
-use nepso::optim::swarm::{Rule, SwarmSolver};
+use nepso::optim::rules::Rule;
+use nepso::optim::swarm::SwarmSolver;
 use nepso::seed::SearchRng;
 use proptest::prelude::*;
 use rand::SeedableRng;

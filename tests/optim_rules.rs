@@ -4,8 +4,9 @@
 use nepso::optim::config::Algorithm;
 use nepso::optim::options::{BoundHandling, RandomDraw, SwarmOptions, VelocityClamp};
 use nepso::optim::problem::{Bounds, Direction};
+use nepso::optim::rules::Rule;
 use nepso::optim::rules::{FixedDraws, Update};
-use nepso::optim::swarm::{clamp_velocity, handle_bound, Rule, SwarmSolver};
+use nepso::optim::swarm::{clamp_velocity, handle_bound, SwarmSolver};
 
 const X: [f64; 2] = [1.0, 2.0];
 const P: [f64; 2] = [2.0, 0.0];

@@ -9,7 +9,8 @@
 use nepso::optim::options::{
     BoundHandling, EBest, NepsoRule, RandomDraw, Topology, VelocityClamp, WhenFull,
 };
-use nepso::optim::swarm::{Rule, SwarmSolver, SwarmState};
+use nepso::optim::rules::Rule;
+use nepso::optim::swarm::{SwarmSolver, SwarmState};
 use nepso::optim::{Bounds, Direction, SwarmOptions};
 use nepso::seed::{Kernel, SearchRng, WideStream};
 use rand::SeedableRng;

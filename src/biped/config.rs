@@ -261,6 +261,14 @@ impl BipedConfig {
     /// Check every value; the error names the first bad field.
     pub fn validate(&self) -> Result<(), (String, String)> {
         self.model.validate()?;
+        self.check_ranges()?;
+        self.check_sim()?;
+        self.check_cpg_and_control()?;
+        self.check_robust_and_fitness()
+    }
+
+    /// The numbers that must be positive, non-negative or in [0, 1].
+    fn check_ranges(&self) -> Result<(), (String, String)> {
         let s = &self.sim;
         let positive = [
             ("sim.dt", s.dt),
@@ -295,6 +303,12 @@ impl BipedConfig {
                 return Err((n.into(), format!("{v} must lie in [0, 1]")));
             }
         }
+        Ok(())
+    }
+
+    /// The simulation's step, length, stepper, contacts, y_stable and fall.
+    fn check_sim(&self) -> Result<(), (String, String)> {
+        let s = &self.sim;
         if s.dt > 0.01 {
             return Err((
                 "sim.dt".into(),
@@ -326,6 +340,19 @@ impl BipedConfig {
                 ),
             ));
         }
+        if s.fall == FallCriterion::Hip
+            && s.y_stable - self.model.torso_above_hip >= self.model.hip_height()
+        {
+            return Err((
+                "sim.fall".into(),
+                "`hip`: y_stable - torso_above_hip must be below the standing hip height".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The CPG's initial state and warm-up, the control's ramp.
+    fn check_cpg_and_control(&self) -> Result<(), (String, String)> {
         if !self.cpg.initial_x.is_finite() {
             return Err(("cpg.initial_x".into(), "must be finite".into()));
         }
@@ -337,14 +364,11 @@ impl BipedConfig {
                 return Err((n.into(), format!("{v} must lie in [0, {max}] s")));
             }
         }
-        if s.fall == FallCriterion::Hip
-            && s.y_stable - self.model.torso_above_hip >= self.model.hip_height()
-        {
-            return Err((
-                "sim.fall".into(),
-                "`hip`: y_stable - torso_above_hip must be below the standing hip height".into(),
-            ));
-        }
+        Ok(())
+    }
+
+    /// The robust objective and the fitness weights.
+    fn check_robust_and_fitness(&self) -> Result<(), (String, String)> {
         let r = &self.robust;
         if let Some(msg) = copies_over(r.episodes) {
             return Err(("robust.episodes".into(), msg));

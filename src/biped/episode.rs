@@ -103,20 +103,9 @@ pub fn run_episode_logged(
         .map_err(|e| EpisodeError::Rejected(e.to_string()))?;
     let mut net = CpgNetwork::new(cfg.cpg, *p);
     let dt = cfg.sim.dt;
-    if cfg.cpg.warmup > 0.0 {
-        for _ in 0..(cfg.cpg.warmup / dt).round() as u64 {
-            net.step(dt);
-        }
-    }
-    let ramp = cfg.control.ramp;
-    let margin = cfg.model.torso_height() - cfg.sim.y_stable;
-    let heights0: Vec<f64> = robot
-        .bodies
-        .iter()
-        .map(|&b| robot.world.position(b)[1])
-        .collect();
+    warm_up(&mut net, cfg);
+    let fall = FallCheck::new(&robot, cfg);
     let steps = (cfg.sim.t_pre / dt).round() as u64;
-    let c = &cfg.control;
     let pos = |r: &Robot, b: usize| r.world.position(r.bodies[b]);
     let torso0 = pos(&robot, body::WAIST);
     let lf0 = pos(&robot, body::L_FOOT);
@@ -128,51 +117,17 @@ pub fn run_episode_logged(
         let (a, _) = robot.dof_state();
         t.push(TrajectoryRow::capture(&robot, 0.0, a, net.targets(), 0));
     }
-    let limit = cfg.sim.joint_separation_limit;
     for k in 0..steps {
-        let mut targets = net.targets();
-        if ramp > 0.0 {
-            let f = (k as f64 * dt / ramp).min(1.0);
-            for t in targets.iter_mut() {
-                *t *= f;
-            }
-        }
-        if targets.iter().any(|v| !v.is_finite()) {
-            return Err(EpisodeError::CpgNotFinite(k as f64 * dt));
-        }
-        let (angles, rates) = robot.dof_state();
-        let mut torques = [0.0; 10];
-        for i in 0..10 {
-            torques[i] = pd_torque(c.kp, c.kv, c.torque_limit, targets[i], angles[i], rates[i]);
-        }
-        let per_joint = joint_torques(&torques);
+        let per_joint = control(cfg, &net, &robot, k)?;
         if let Some(log) = torque_log.as_deref_mut() {
             log.push(per_joint);
         }
         robot
             .apply_joint_torques(&per_joint)
             .map_err(|e| EpisodeError::Rejected(e.to_string()))?;
-        let stepped = match cfg.sim.stepper {
-            Stepper::World => robot.world.step(dt),
-            Stepper::Quick => robot.world.quick_step(dt, cfg.sim.quick_iterations),
-        };
         let time = (k + 1) as f64 * dt;
-        stepped.map_err(|e| EpisodeError::Diverged {
-            time,
-            reason: e.to_string(),
-        })?;
-        if limit > 0.0 {
-            let separation = robot.joint_separation();
-            if separation > limit {
-                return Err(EpisodeError::Separated {
-                    time,
-                    separation,
-                    limit,
-                });
-            }
-        }
+        advance(&mut robot, cfg, time)?;
         net.step(dt);
-        let torso = pos(&robot, body::WAIST);
         let lf = pos(&robot, body::L_FOOT);
         let rf = pos(&robot, body::R_FOOT);
         if let Some(t) = traj.as_deref_mut() {
@@ -185,19 +140,7 @@ pub fn run_episode_logged(
                 robot.world.contact_count(),
             ));
         }
-        let fallen = match cfg.sim.fall {
-            FallCriterion::Torso => torso[1] < cfg.sim.y_stable,
-            FallCriterion::Hip => {
-                let hip = 0.5 * (robot.anchor(0)[1] + robot.anchor(3)[1]);
-                hip < cfg.sim.y_stable - cfg.model.torso_above_hip
-            }
-            FallCriterion::AnyLink => robot
-                .bodies
-                .iter()
-                .zip(&heights0)
-                .any(|(&b, &h0)| robot.world.position(b)[1] < h0 - margin),
-        };
-        if fallen {
+        if fall.fallen(&robot, cfg) {
             stayed_up = false;
             t_f = time;
             break;
@@ -217,4 +160,107 @@ pub fn run_episode_logged(
         t_f,
         stayed_up,
     })
+}
+
+/// The CPG's warm-up (`cpg.warmup` seconds) before the robot moves.
+fn warm_up(net: &mut CpgNetwork, cfg: &BipedConfig) {
+    let dt = cfg.sim.dt;
+    if cfg.cpg.warmup > 0.0 {
+        for _ in 0..(cfg.cpg.warmup / dt).round() as u64 {
+            net.step(dt);
+        }
+    }
+}
+
+/// Step `k`'s joint torques: the CPG's targets (scaled by the start-up
+/// ramp), PD control (eq. 8) with the torque limit, per joint.
+fn control(
+    cfg: &BipedConfig,
+    net: &CpgNetwork,
+    robot: &Robot,
+    k: u64,
+) -> Result<[[f64; 2]; 6], EpisodeError> {
+    let dt = cfg.sim.dt;
+    let c = &cfg.control;
+    let mut targets = net.targets();
+    if c.ramp > 0.0 {
+        let f = (k as f64 * dt / c.ramp).min(1.0);
+        for t in targets.iter_mut() {
+            *t *= f;
+        }
+    }
+    if targets.iter().any(|v| !v.is_finite()) {
+        return Err(EpisodeError::CpgNotFinite(k as f64 * dt));
+    }
+    let (angles, rates) = robot.dof_state();
+    let mut torques = [0.0; 10];
+    for i in 0..10 {
+        torques[i] = pd_torque(c.kp, c.kv, c.torque_limit, targets[i], angles[i], rates[i]);
+    }
+    Ok(joint_torques(&torques))
+}
+
+/// One simulation step to `time`, then the joint-error guard
+/// (`sim.joint_separation_limit`, off at 0).
+fn advance(robot: &mut Robot, cfg: &BipedConfig, time: f64) -> Result<(), EpisodeError> {
+    let dt = cfg.sim.dt;
+    let stepped = match cfg.sim.stepper {
+        Stepper::World => robot.world.step(dt),
+        Stepper::Quick => robot.world.quick_step(dt, cfg.sim.quick_iterations),
+    };
+    stepped.map_err(|e| EpisodeError::Diverged {
+        time,
+        reason: e.to_string(),
+    })?;
+    let limit = cfg.sim.joint_separation_limit;
+    if limit > 0.0 {
+        let separation = robot.joint_separation();
+        if separation > limit {
+            return Err(EpisodeError::Separated {
+                time,
+                separation,
+                limit,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The fall criterion of `sim.fall`, with what it compares against.
+struct FallCheck {
+    /// Every body's height at the start (`any_link`).
+    heights0: Vec<f64>,
+    /// How far the torso stands above `y_stable` at the start.
+    margin: f64,
+}
+
+impl FallCheck {
+    fn new(robot: &Robot, cfg: &BipedConfig) -> Self {
+        FallCheck {
+            heights0: robot
+                .bodies
+                .iter()
+                .map(|&b| robot.world.position(b)[1])
+                .collect(),
+            margin: cfg.model.torso_height() - cfg.sim.y_stable,
+        }
+    }
+
+    /// Whether the robot has fallen now.
+    fn fallen(&self, robot: &Robot, cfg: &BipedConfig) -> bool {
+        match cfg.sim.fall {
+            FallCriterion::Torso => {
+                robot.world.position(robot.bodies[body::WAIST])[1] < cfg.sim.y_stable
+            }
+            FallCriterion::Hip => {
+                let hip = 0.5 * (robot.anchor(0)[1] + robot.anchor(3)[1]);
+                hip < cfg.sim.y_stable - cfg.model.torso_above_hip
+            }
+            FallCriterion::AnyLink => robot
+                .bodies
+                .iter()
+                .zip(&self.heights0)
+                .any(|(&b, &h0)| robot.world.position(b)[1] < h0 - self.margin),
+        }
+    }
 }

@@ -211,6 +211,23 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     let o = problem.outcome_in_process(&x, want_traj.then_some(&mut traj));
     let wall = t0.elapsed().as_secs_f64();
+    print_outcome(&o, wall);
+    if let Some(spec) = spec {
+        perturbed(args, &problem, &x, spec)?;
+    }
+    if let Some(p) = &args.trajectory {
+        let f = std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
+        traj.write_csv(std::io::BufWriter::new(f), args.every)?;
+        println!("trajectory   {}", p.display());
+    }
+    if let Some(p) = &args.picture {
+        pictures(args, &problem, &traj, &o, p)?;
+    }
+    Ok(())
+}
+
+/// The nominal episode's measurements, branch and fitness.
+fn print_outcome(o: &crate::biped::Outcome, wall: f64) {
     if let Some(m) = &o.measurements {
         println!("torso_x      {:.6} m", m.torso_x);
         println!("left_foot_x  {:.6} m", m.left_foot_x);
@@ -226,63 +243,74 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     println!("branch       {}", o.tag);
     println!("fitness      {:?}", o.value);
     println!("wall time    {wall:.3} s");
-    if let Some(spec) = spec {
-        let n = spec.n;
-        let t0 = std::time::Instant::now();
-        let bar = copies_bar(n);
-        let rep = robustness::replay_with(&problem, &x, &spec, &|| bar.inc(1));
-        bar.finish_and_clear();
-        let s = rep.summary();
-        println!(
-            "perturbed    {n} copies, R = {}, seed {} ({:.3} s)",
-            args.rel,
-            args.seed,
-            t0.elapsed().as_secs_f64()
-        );
-        println!(
-            "eq28         {} of {} ({:.3})",
-            s.eq28,
-            s.n,
-            s.eq28_fraction()
-        );
-        println!(
-            "walk         {} of {} ({:.3}) (eq28 and torso_x > 0.5 m)",
-            s.walks,
-            s.n,
-            s.walk_fraction()
-        );
-        println!(
-            "fitness      min {:?} median {:?} max {:?}",
-            s.min, s.median, s.max
-        );
-        if let Some(p) = &args.perturb_csv {
-            std::fs::write(p, robustness::replay_csv(&problem.parameter_names(), &rep))
-                .with_context(|| format!("writing {}", p.display()))?;
-            println!("draws        {}", p.display());
-        }
+}
+
+/// `--perturb`: the copies' summary (and `--perturb-csv`).
+fn perturbed(
+    args: &EvaluateArgs,
+    problem: &BipedProblem,
+    x: &[f64],
+    spec: PerturbSpec,
+) -> anyhow::Result<()> {
+    let n = spec.n;
+    let t0 = std::time::Instant::now();
+    let bar = copies_bar(n);
+    let rep = robustness::replay_with(problem, x, &spec, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let s = rep.summary();
+    println!(
+        "perturbed    {n} copies, R = {}, seed {} ({:.3} s)",
+        args.rel,
+        args.seed,
+        t0.elapsed().as_secs_f64()
+    );
+    println!(
+        "eq28         {} of {} ({:.3})",
+        s.eq28,
+        s.n,
+        s.eq28_fraction()
+    );
+    println!(
+        "walk         {} of {} ({:.3}) (eq28 and torso_x > 0.5 m)",
+        s.walks,
+        s.n,
+        s.walk_fraction()
+    );
+    println!(
+        "fitness      min {:?} median {:?} max {:?}",
+        s.min, s.median, s.max
+    );
+    if let Some(p) = &args.perturb_csv {
+        std::fs::write(p, robustness::replay_csv(&problem.parameter_names(), &rep))
+            .with_context(|| format!("writing {}", p.display()))?;
+        println!("draws        {}", p.display());
     }
-    if let Some(p) = &args.trajectory {
-        let f = std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
-        traj.write_csv(std::io::BufWriter::new(f), args.every)?;
-        println!("trajectory   {}", p.display());
-    }
-    if let Some(p) = &args.picture {
-        let title = format!(
-            "{}: {} fitness {:.3}",
-            args.params
-                .file_name()
-                .and_then(|s| s.to_str())
-                .unwrap_or("gait"),
-            o.tag,
-            o.value
-        );
-        render::render_gait(&traj, &problem.config().model, p, &title)?;
-        println!("picture      {}.svg / .png", p.display());
-        if args.animate {
-            let gif = p.with_extension("gif");
-            let a = animate::animate_gait(&traj, problem.config(), &gif, &title)?;
-            println!("animation    {} ({} frames)", gif.display(), a.frames);
-        }
+    Ok(())
+}
+
+/// `--picture` (and `--animate`): the gait's pictures.
+fn pictures(
+    args: &EvaluateArgs,
+    problem: &BipedProblem,
+    traj: &Trajectory,
+    o: &crate::biped::Outcome,
+    p: &std::path::Path,
+) -> anyhow::Result<()> {
+    let title = format!(
+        "{}: {} fitness {:.3}",
+        args.params
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("gait"),
+        o.tag,
+        o.value
+    );
+    render::render_gait(traj, &problem.config().model, p, &title)?;
+    println!("picture      {}.svg / .png", p.display());
+    if args.animate {
+        let gif = p.with_extension("gif");
+        let a = animate::animate_gait(traj, problem.config(), &gif, &title)?;
+        println!("animation    {} ({} frames)", gif.display(), a.frames);
     }
     Ok(())
 }

@@ -205,37 +205,7 @@ fn run_job(
     let solver = exp.solvers[job.method].as_ref();
     let problem = exp.problem.as_problem();
     let ckpt_path = out.checkpoint_path(job);
-    let mut ck = match store::load::<Checkpoint>(&ckpt_path)? {
-        Some(c) => {
-            if c.scenario_hash != exp.hash
-                || c.method != method.name
-                || c.method_index != job.method
-                || c.run != job.run
-            {
-                bail!(
-                    "{} belongs to another scenario or job; delete it or use --force",
-                    ckpt_path.display()
-                );
-            }
-            c
-        }
-        None => {
-            let t0 = Instant::now();
-            let e = &exp.scenario().experiment;
-            let (state, rng) = start_job(solver, problem, method, e.seeding, e.seed, job.run);
-            Checkpoint {
-                scenario_hash: exp.hash.clone(),
-                method: method.name.clone(),
-                method_index: job.method,
-                run: job.run,
-                state,
-                rng,
-                curve: Vec::new(),
-                elapsed_us: t0.elapsed().as_micros() as u64,
-                trace: Vec::new(),
-            }
-        }
-    };
+    let mut ck = resume_or_start(exp, job, &ckpt_path)?;
     let worst = problem.direction().worst();
     let mut last_save = Instant::now();
     // Reused by every ask and tell of the job.
@@ -244,36 +214,10 @@ fn run_job(
         if stop() {
             return Ok(());
         }
-        let t0 = Instant::now();
         let before = ck.state.progress.evaluations;
-        let generation = ck.state.progress.generation;
-        // One generation: one ask/tell (synchronous), or one per particle
-        // (`update = "asynchronous"`, whose asks return one position each).
-        let mut tracer = opts.trace.then(Tracer::new);
-        while ck.state.progress.generation == generation {
-            solver.ask_into(&mut ck.state, &mut ck.rng, &mut xs);
-            match tracer.as_mut() {
-                Some(t) => t.evaluate(&exp.problem, &ck.state, &xs, &mut evals),
-                None => problem.evaluate_rows(&xs, &mut evals),
-            }
-            solver.tell(&mut ck.state, &evals, &mut ck.rng);
-        }
-        ck.elapsed_us += t0.elapsed().as_micros() as u64;
-        if let Some(t) = tracer {
-            // After the clock: e_best's evaluation is not the search's time.
-            ck.trace.push(t.finish(&exp.problem, &ck.state));
-        }
+        run_generation(exp, job, &mut ck, opts.trace, (&mut xs, &mut evals));
         let p = &ck.state.progress;
-        let (best, branch) = match &p.best {
-            Some(b) => (b.evaluation.value, b.evaluation.tag.clone()),
-            None => (worst, None),
-        };
-        ck.curve.push(CurveRow {
-            generation: p.generation,
-            evaluations: p.evaluations,
-            best_fitness: best,
-            branch,
-        });
+        let best = p.best.as_ref().map_or(worst, |b| b.evaluation.value);
         progress.generation(
             &method.name,
             job.run,
@@ -293,6 +237,92 @@ fn run_job(
             std::thread::sleep(d);
         }
     }
+    finish_job(out, job, ck, &ckpt_path)?;
+    if let Some(d) = opts.generation_delay {
+        std::thread::sleep(d);
+    }
+    Ok(())
+}
+
+/// A job's checkpoint, checked to be this job's, or its fresh start.
+fn resume_or_start(exp: &Experiment, job: Job, ckpt_path: &std::path::Path) -> Result<Checkpoint> {
+    let method = &exp.scenario().methods[job.method];
+    if let Some(c) = store::load::<Checkpoint>(ckpt_path)? {
+        if c.scenario_hash != exp.hash
+            || c.method != method.name
+            || c.method_index != job.method
+            || c.run != job.run
+        {
+            bail!(
+                "{} belongs to another scenario or job; delete it or use --force",
+                ckpt_path.display()
+            );
+        }
+        return Ok(c);
+    }
+    let t0 = Instant::now();
+    let e = &exp.scenario().experiment;
+    let solver = exp.solvers[job.method].as_ref();
+    let problem = exp.problem.as_problem();
+    let (state, rng) = start_job(solver, problem, method, e.seeding, e.seed, job.run);
+    Ok(Checkpoint {
+        scenario_hash: exp.hash.clone(),
+        method: method.name.clone(),
+        method_index: job.method,
+        run: job.run,
+        state,
+        rng,
+        curve: Vec::new(),
+        elapsed_us: t0.elapsed().as_micros() as u64,
+        trace: Vec::new(),
+    })
+}
+
+/// One generation of `ck`'s job: one ask/tell (synchronous), or one per
+/// particle (`update = "asynchronous"`, whose asks return one position
+/// each); then its curve row (and trace row). `bufs` are the reused rows
+/// and evaluations.
+fn run_generation(
+    exp: &Experiment,
+    job: Job,
+    ck: &mut Checkpoint,
+    trace: bool,
+    bufs: (&mut Vec<f64>, &mut Vec<crate::optim::Evaluation>),
+) {
+    let (xs, evals) = bufs;
+    let solver = exp.solvers[job.method].as_ref();
+    let problem = exp.problem.as_problem();
+    let t0 = Instant::now();
+    let generation = ck.state.progress.generation;
+    let mut tracer = trace.then(Tracer::new);
+    while ck.state.progress.generation == generation {
+        solver.ask_into(&mut ck.state, &mut ck.rng, xs);
+        match tracer.as_mut() {
+            Some(t) => t.evaluate(&exp.problem, &ck.state, xs, evals),
+            None => problem.evaluate_rows(xs, evals),
+        }
+        solver.tell(&mut ck.state, evals, &mut ck.rng);
+    }
+    ck.elapsed_us += t0.elapsed().as_micros() as u64;
+    if let Some(t) = tracer {
+        // After the clock: e_best's evaluation is not the search's time.
+        ck.trace.push(t.finish(&exp.problem, &ck.state));
+    }
+    let p = &ck.state.progress;
+    let (best, branch) = match &p.best {
+        Some(b) => (b.evaluation.value, b.evaluation.tag.clone()),
+        None => (problem.direction().worst(), None),
+    };
+    ck.curve.push(CurveRow {
+        generation: p.generation,
+        evaluations: p.evaluations,
+        best_fitness: best,
+        branch,
+    });
+}
+
+/// The finished job's record, saved durably, then its checkpoint removed.
+fn finish_job(out: &OutDir, job: Job, ck: Checkpoint, ckpt_path: &std::path::Path) -> Result<()> {
     let record = RunRecord {
         scenario_hash: ck.scenario_hash,
         method: ck.method,
@@ -306,13 +336,9 @@ fn run_job(
     };
     store::save(&out.record_path(job), &record)?;
     // The record is durable; the checkpoint is now stale.
-    match std::fs::remove_file(&ckpt_path) {
-        Ok(()) => {}
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => return Err(e).with_context(|| format!("removing {}", ckpt_path.display())),
+    match std::fs::remove_file(ckpt_path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e).with_context(|| format!("removing {}", ckpt_path.display())),
     }
-    if let Some(d) = opts.generation_delay {
-        std::thread::sleep(d);
-    }
-    Ok(())
 }

@@ -8,8 +8,9 @@ use super::config::{Algorithm, MethodConfig};
 use super::limits;
 use super::options::{SwarmOptions, Topology};
 use super::random_search::RandomSearch;
+use super::rules::Rule;
 use super::solver::Solver;
-use super::swarm::{Rule, SwarmSolver};
+use super::swarm::SwarmSolver;
 
 /// A configuration error that names the field and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

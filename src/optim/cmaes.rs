@@ -130,6 +130,76 @@ fn state_mut(state: &mut SolverState) -> &mut CmaState {
     }
 }
 
+/// The mu best candidates' steps `(x - mean) / sigma`, and their weighted
+/// sum `yw`.
+fn selected_steps(s: &CmaState, order: &[usize], p: &Params) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let n = s.mean.len();
+    let old = &s.mean;
+    let ys: Vec<Vec<f64>> = order[..p.mu]
+        .iter()
+        .map(|&k| {
+            (0..n)
+                .map(|i| (s.candidates[k * n + i] - old[i]) / s.sigma)
+                .collect()
+        })
+        .collect();
+    let mut yw = vec![0.0; n];
+    for (w, y) in p.weights.iter().zip(&ys) {
+        for i in 0..n {
+            yw[i] += w * y[i];
+        }
+    }
+    (ys, yw)
+}
+
+/// The step-size path: `(1 - cs) ps + sqrt(cs (2 - cs) mueff) C^(-1/2) yw`,
+/// with `C^(-1/2) yw = B D^-1 B^T yw` from the ask's decomposition (C has
+/// not changed since).
+fn step_size_path(s: &CmaState, p: &Params, yw: &[f64]) -> Vec<f64> {
+    let n = s.mean.len();
+    let (b, d) = (&s.basis, &s.scales);
+    let mut bt_yw = vec![0.0; n];
+    for j in 0..n {
+        for i in 0..n {
+            bt_yw[j] += b[i * n + j] * yw[i];
+        }
+        bt_yw[j] /= d[j];
+    }
+    let cs_f = (p.cs * (2.0 - p.cs) * p.mueff).sqrt();
+    let mut ps = s.ps.clone();
+    for i in 0..n {
+        let mut v = 0.0;
+        for j in 0..n {
+            v += b[i * n + j] * bt_yw[j];
+        }
+        ps[i] = (1.0 - p.cs) * ps[i] + cs_f * v;
+    }
+    ps
+}
+
+/// The new covariance: the old one kept, plus the rank-one update of the
+/// path `pc` and the rank-mu update of the selected steps.
+fn covariance(s: &CmaState, p: &Params, ys: &[Vec<f64>], pc: &[f64], hs: f64) -> Vec<f64> {
+    let n = s.mean.len();
+    let keep = 1.0 - p.c1 - p.cmu + p.c1 * (1.0 - hs) * p.cc * (2.0 - p.cc);
+    let mut new_c = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..=i {
+            let mut rank_mu = 0.0;
+            for (w, y) in p.weights.iter().zip(ys) {
+                rank_mu += w * y[i] * y[j];
+            }
+            let v = keep * 0.5 * (s.cov[i * n + j] + s.cov[j * n + i])
+                + p.c1 * pc[i] * pc[j]
+                + p.cmu * rank_mu;
+            // Symmetric by construction.
+            new_c[i * n + j] = v;
+            new_c[j * n + i] = v;
+        }
+    }
+    new_c
+}
+
 impl Solver for CmaEs {
     fn init(&self, bounds: &Bounds, direction: Direction, rng: &mut SearchRng) -> SolverState {
         let n = bounds.dim();
@@ -223,40 +293,9 @@ impl Solver for CmaEs {
         update_progress(progress, s.direction, n, &real, evaluations);
 
         let old = &s.mean;
-        let ys: Vec<Vec<f64>> = order[..p.mu]
-            .iter()
-            .map(|&k| {
-                (0..n)
-                    .map(|i| (s.candidates[k * n + i] - old[i]) / s.sigma)
-                    .collect()
-            })
-            .collect();
-        let mut yw = vec![0.0; n];
-        for (w, y) in p.weights.iter().zip(&ys) {
-            for i in 0..n {
-                yw[i] += w * y[i];
-            }
-        }
+        let (ys, yw) = selected_steps(s, &order, &p);
         let mean: Vec<f64> = (0..n).map(|i| old[i] + s.sigma * yw[i]).collect();
-        // C^(-1/2) yw = B D^-1 B^T yw, with C's decomposition from the ask
-        // (C has not changed since).
-        let (b, d) = (&s.basis, &s.scales);
-        let mut bt_yw = vec![0.0; n];
-        for j in 0..n {
-            for i in 0..n {
-                bt_yw[j] += b[i * n + j] * yw[i];
-            }
-            bt_yw[j] /= d[j];
-        }
-        let cs_f = (p.cs * (2.0 - p.cs) * p.mueff).sqrt();
-        let mut ps = s.ps.clone();
-        for i in 0..n {
-            let mut v = 0.0;
-            for j in 0..n {
-                v += b[i * n + j] * bt_yw[j];
-            }
-            ps[i] = (1.0 - p.cs) * ps[i] + cs_f * v;
-        }
+        let ps = step_size_path(s, &p, &yw);
         let g = (s.updates + 1) as f64;
         let norm_ps = ps.iter().map(|v| v * v).sum::<f64>().sqrt();
         let hsig = norm_ps / (1.0 - (1.0 - p.cs).powf(2.0 * g)).sqrt() / p.chi_n
@@ -266,22 +305,7 @@ impl Solver for CmaEs {
         let pc: Vec<f64> = (0..n)
             .map(|i| (1.0 - p.cc) * s.pc[i] + cc_f * yw[i])
             .collect();
-        let keep = 1.0 - p.c1 - p.cmu + p.c1 * (1.0 - hs) * p.cc * (2.0 - p.cc);
-        let mut new_c = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..=i {
-                let mut rank_mu = 0.0;
-                for (w, y) in p.weights.iter().zip(&ys) {
-                    rank_mu += w * y[i] * y[j];
-                }
-                let v = keep * 0.5 * (s.cov[i * n + j] + s.cov[j * n + i])
-                    + p.c1 * pc[i] * pc[j]
-                    + p.cmu * rank_mu;
-                // Symmetric by construction.
-                new_c[i * n + j] = v;
-                new_c[j * n + i] = v;
-            }
-        }
+        let new_c = covariance(s, &p, &ys, &pc, hs);
         let sigma = s.sigma * ((p.cs / p.damps) * (norm_ps / p.chi_n - 1.0)).exp();
         let ok = new_c.iter().all(|v| v.is_finite()) && sigma.is_finite() && sigma > 0.0;
         if ok {

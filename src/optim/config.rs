@@ -178,9 +178,9 @@ impl MethodConfig {
     /// Table 5's value: c1 = c2 = 1.7 (canonical, variants 1 and 2),
     /// variant 1's alpha from `profile` ([`Profile::variant1_alpha`]),
     /// K = 10 and M = 300 (NEPSO). A parameter that is set stays as it is,
-    /// and so does one the algorithm does not read (so [`build_solver`]
+    /// and so does one the algorithm does not read (so [`build_solver`](super::build_solver)
     /// still reports it). CMA-ES's `sigma0` is not the paper's and keeps
-    /// its own default in [`build_solver`].
+    /// its own default in [`build_solver`](super::build_solver).
     pub fn with_defaults(mut self, profile: Profile) -> Self {
         let fill_c = matches!(
             self.algorithm,

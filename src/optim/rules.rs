@@ -19,6 +19,44 @@ use super::options::RandomDraw;
 use crate::seed::{SearchRng, WideStream};
 use rand::Rng;
 use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+
+/// The velocity rule of a swarm method.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Rule {
+    /// Eq. (13).
+    Canonical {
+        /// Cognition factor.
+        c1: f64,
+        /// Social factor.
+        c2: f64,
+    },
+    /// Eq. (15).
+    Variant1 {
+        /// Cognition factor.
+        c1: f64,
+        /// Social factor.
+        c2: f64,
+        /// Inertia.
+        alpha: f64,
+    },
+    /// Eq. (16).
+    Variant2 {
+        /// Cognition factor.
+        c1: f64,
+        /// Social factor.
+        c2: f64,
+    },
+    /// Eq. (17).
+    Variant3,
+    /// Eq. (18) with K samples and a repository of size M.
+    Nepso {
+        /// Sampling number K.
+        k: usize,
+        /// Repository size M.
+        m: usize,
+    },
+}
 
 /// A source of the two kinds of random numbers the rules use.
 pub trait Draws {

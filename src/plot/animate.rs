@@ -320,111 +320,138 @@ impl<'a> Scene<'a> {
         ))
         .map_err(e)?;
         let (side, top) = body.split_vertically(270);
+        self.side_view(&side, upto)?;
+        self.top_view(&top, upto)?;
+        Ok(())
+    }
+
+    /// The side view of frame `upto`: legs, soles, the torso path so far,
+    /// the ground and y_stable.
+    fn side_view<DB: DrawingBackend>(
+        &self,
+        side: &DrawingArea<DB, Shift>,
+        upto: usize,
+    ) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("drawing: {e:?}");
         let rows = &self.rows[..=upto];
         let now = &self.rows[upto];
         let (xmin, xmax) = self.x;
-        // Side view.
-        {
-            let mut ch = ChartBuilder::on(&side)
-                .caption(
-                    "side view (x forward, y up): legs red left, blue right; soles; torso path; y_stable grey",
-                    ("sans-serif", 15),
-                )
-                .margin(6)
-                .x_label_area_size(30)
-                .y_label_area_size(46)
-                .build_cartesian_2d(xmin..xmax, -0.02..0.35)
-                .map_err(e)?;
-            ch.configure_mesh()
-                .x_desc("x (m)")
-                .y_desc("y (m)")
-                .draw()
-                .map_err(e)?;
+        let mut ch = ChartBuilder::on(side)
+            .caption(
+                "side view (x forward, y up): legs red left, blue right; soles; torso path; y_stable grey",
+                ("sans-serif", 15),
+            )
+            .margin(6)
+            .x_label_area_size(30)
+            .y_label_area_size(46)
+            .build_cartesian_2d(xmin..xmax, -0.02..0.35)
+            .map_err(e)?;
+        ch.configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .draw()
+            .map_err(e)?;
+        ch.draw_series(LineSeries::new(
+            [(xmin, 0.0), (xmax, 0.0)],
+            BLACK.stroke_width(2),
+        ))
+        .map_err(e)?;
+        ch.draw_series(LineSeries::new(
+            [(xmin, self.y_stable), (xmax, self.y_stable)],
+            GREY.stroke_width(1),
+        ))
+        .map_err(e)?;
+        ch.draw_series(LineSeries::new(
+            rows.iter().map(|r| (r.torso[0], r.torso[1])),
+            PATH.stroke_width(1),
+        ))
+        .map_err(e)?;
+        for (leg, col) in [(0usize, LEFT), (1, RIGHT)] {
+            let a = &now.anchors;
+            let f = foot(now, leg);
+            let pts = [now.torso, a[3 * leg], a[3 * leg + 1], a[3 * leg + 2], f];
             ch.draw_series(LineSeries::new(
-                [(xmin, 0.0), (xmax, 0.0)],
-                BLACK.stroke_width(2),
+                pts.iter().map(|p| (p[0], p[1])),
+                col.stroke_width(3),
             ))
             .map_err(e)?;
-            ch.draw_series(LineSeries::new(
-                [(xmin, self.y_stable), (xmax, self.y_stable)],
-                GREY.stroke_width(1),
-            ))
-            .map_err(e)?;
-            ch.draw_series(LineSeries::new(
-                rows.iter().map(|r| (r.torso[0], r.torso[1])),
-                PATH.stroke_width(1),
-            ))
-            .map_err(e)?;
-            for (leg, col) in [(0usize, LEFT), (1, RIGHT)] {
-                let a = &now.anchors;
-                let f = foot(now, leg);
-                let pts = [now.torso, a[3 * leg], a[3 * leg + 1], a[3 * leg + 2], f];
-                ch.draw_series(LineSeries::new(
-                    pts.iter().map(|p| (p[0], p[1])),
-                    col.stroke_width(3),
-                ))
-                .map_err(e)?;
-                ch.draw_series(std::iter::once(Rectangle::new(
-                    [
-                        (f[0] - self.half_len, f[1] - self.sole / 2.0),
-                        (f[0] + self.half_len, f[1] + self.sole / 2.0),
-                    ],
-                    col.filled(),
-                )))
-                .map_err(e)?;
-            }
-            ch.draw_series(std::iter::once(Circle::new(
-                (now.torso[0], now.torso[1]),
-                5,
-                BLACK.filled(),
+            ch.draw_series(std::iter::once(Rectangle::new(
+                [
+                    (f[0] - self.half_len, f[1] - self.sole / 2.0),
+                    (f[0] + self.half_len, f[1] + self.sole / 2.0),
+                ],
+                col.filled(),
             )))
             .map_err(e)?;
         }
-        // Top view.
-        {
-            let z = self.zmax;
-            let mut ch = ChartBuilder::on(&top)
-                .caption(
-                    "top view (x forward, z lateral): foot prints so far, feet, torso path",
-                    ("sans-serif", 15),
-                )
-                .margin(6)
-                .x_label_area_size(30)
-                .y_label_area_size(46)
-                .build_cartesian_2d(xmin..xmax, -z..z)
-                .map_err(e)?;
-            ch.configure_mesh()
-                .x_desc("x (m)")
-                .y_desc("z (m)")
-                .draw()
-                .map_err(e)?;
-            let rect = |x: f64, z: f64| {
-                [
-                    (x - self.half_len, z - self.half_w),
-                    (x + self.half_len, z + self.half_w),
-                ]
-            };
-            for &(_, leg, x, zp) in self.prints.iter().take_while(|p| p.0 <= upto) {
-                let col = if leg == 0 { LEFT } else { RIGHT };
-                ch.draw_series(std::iter::once(Rectangle::new(
-                    rect(x, zp),
-                    col.mix(0.4).stroke_width(1),
-                )))
-                .map_err(e)?;
-            }
-            ch.draw_series(LineSeries::new(
-                rows.iter().map(|r| (r.torso[0], r.torso[2])),
-                PATH.stroke_width(2),
-            ))
+        ch.draw_series(std::iter::once(Circle::new(
+            (now.torso[0], now.torso[1]),
+            5,
+            BLACK.filled(),
+        )))
+        .map_err(e)?;
+        Ok(())
+    }
+
+    /// The top view of frame `upto`: the foot prints so far, the feet, the
+    /// torso path.
+    fn top_view<DB: DrawingBackend>(
+        &self,
+        top: &DrawingArea<DB, Shift>,
+        upto: usize,
+    ) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("drawing: {e:?}");
+        let rows = &self.rows[..=upto];
+        let now = &self.rows[upto];
+        let (xmin, xmax) = self.x;
+        let z = self.zmax;
+        let mut ch = ChartBuilder::on(top)
+            .caption(
+                "top view (x forward, z lateral): foot prints so far, feet, torso path",
+                ("sans-serif", 15),
+            )
+            .margin(6)
+            .x_label_area_size(30)
+            .y_label_area_size(46)
+            .build_cartesian_2d(xmin..xmax, -z..z)
             .map_err(e)?;
-            for (leg, col) in [(0usize, LEFT), (1, RIGHT)] {
-                let f = foot(now, leg);
-                ch.draw_series(std::iter::once(Rectangle::new(
-                    rect(f[0], f[2]),
-                    col.stroke_width(2),
-                )))
-                .map_err(e)?;
-            }
+        ch.configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("z (m)")
+            .draw()
+            .map_err(e)?;
+        let rect = |x: f64, z: f64| {
+            [
+                (x - self.half_len, z - self.half_w),
+                (x + self.half_len, z + self.half_w),
+            ]
+        };
+        for &(_, leg, x, zp) in self.prints.iter().take_while(|p| p.0 <= upto) {
+            let col = if leg == 0 { LEFT } else { RIGHT };
+            ch.draw_series(std::iter::once(Rectangle::new(
+                rect(x, zp),
+                col.mix(0.4).stroke_width(1),
+            )))
+            .map_err(e)?;
+        }
+        ch.draw_series(LineSeries::new(
+            rows.iter().map(|r| (r.torso[0], r.torso[2])),
+            PATH.stroke_width(2),
+        ))
+        .map_err(e)?;
+        for (leg, col) in [(0usize, LEFT), (1, RIGHT)] {
+            let f = foot(now, leg);
+            ch.draw_series(std::iter::once(Rectangle::new(
+                rect(f[0], f[2]),
+                col.stroke_width(2),
+            )))
+            .map_err(e)?;
         }
         Ok(())
     }

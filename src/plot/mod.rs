@@ -94,23 +94,7 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing: {e:?}");
     root.fill(&WHITE).map_err(err)?;
-    let finite = series
-        .iter()
-        .flat_map(|(_, p)| p.iter().copied())
-        .filter(|(_, y)| y.is_finite());
-    let (mut x1, mut lo, mut hi) = (1.0f64, f64::INFINITY, f64::NEG_INFINITY);
-    let mut min_pos = f64::INFINITY;
-    for (x, y) in finite {
-        x1 = x1.max(x);
-        lo = lo.min(y);
-        hi = hi.max(y);
-        if y > 0.0 {
-            min_pos = min_pos.min(y);
-        }
-    }
-    if !lo.is_finite() {
-        (lo, hi) = (0.0, 1.0);
-    }
+    let (x1, lo, hi, min_pos) = extent(series);
     let log = wants_log(series);
     let x_range = 0.0..x1;
     macro_rules! body {
@@ -184,6 +168,29 @@ where
         body!(chart, |y: f64| y);
     }
     Ok(())
+}
+
+/// The curves' extent: the last x (at least 1), the lowest and highest
+/// finite y (0 and 1 without any), and the smallest positive y.
+fn extent(series: &[Series]) -> (f64, f64, f64, f64) {
+    let finite = series
+        .iter()
+        .flat_map(|(_, p)| p.iter().copied())
+        .filter(|(_, y)| y.is_finite());
+    let (mut x1, mut lo, mut hi) = (1.0f64, f64::INFINITY, f64::NEG_INFINITY);
+    let mut min_pos = f64::INFINITY;
+    for (x, y) in finite {
+        x1 = x1.max(x);
+        lo = lo.min(y);
+        hi = hi.max(y);
+        if y > 0.0 {
+            min_pos = min_pos.min(y);
+        }
+    }
+    if !lo.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    (x1, lo, hi, min_pos)
 }
 
 /// The size in pixels of the legend box plotters draws for `series` (its

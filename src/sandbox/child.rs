@@ -107,6 +107,29 @@ fn spawn<B: FnOnce(c_int)>(body: B) -> Result<Spawned, SandboxError> {
     spawn_with_commands(false, |result, _| body(result)).map(|(s, _)| s)
 }
 
+/// The command channel of a persistent worker: a Unix socket pair (the
+/// child reads commands from `read`, the parent writes to `write`).
+fn command_socket() -> Result<Pipe, SandboxError> {
+    let mut fds = [0 as c_int; 2];
+    // SAFETY: `fds` has room for the two descriptors socketpair writes.
+    let r = unsafe {
+        libc::socketpair(
+            libc::AF_UNIX,
+            libc::SOCK_STREAM | libc::SOCK_CLOEXEC,
+            0,
+            fds.as_mut_ptr(),
+        )
+    };
+    if r != 0 {
+        let e = std::io::Error::last_os_error();
+        return Err(SandboxError::Spawn(format!("socketpair: {e}")));
+    }
+    Ok(Pipe {
+        read: fds[1],
+        write: fds[0],
+    })
+}
+
 /// [`spawn`], with a command channel when `commands` is set: a Unix
 /// socket pair whose child end `body` gets as its second argument (-1
 /// without one) and whose parent end is returned. A socket rather than a
@@ -131,27 +154,15 @@ fn spawn_with_commands<B: FnOnce(c_int, c_int)>(
         }
     };
     let cmd = if commands {
-        let mut fds = [0 as c_int; 2];
-        // SAFETY: `fds` has room for the two descriptors socketpair writes.
-        let r = unsafe {
-            libc::socketpair(
-                libc::AF_UNIX,
-                libc::SOCK_STREAM | libc::SOCK_CLOEXEC,
-                0,
-                fds.as_mut_ptr(),
-            )
-        };
-        if r != 0 {
-            let e = std::io::Error::last_os_error();
-            for fd in [result.read, result.write, text.read, text.write] {
-                close(fd);
+        match command_socket() {
+            Ok(c) => Some(c),
+            Err(e) => {
+                for fd in [result.read, result.write, text.read, text.write] {
+                    close(fd);
+                }
+                return Err(e);
             }
-            return Err(SandboxError::Spawn(format!("socketpair: {e}")));
         }
-        Some(Pipe {
-            read: fds[1],
-            write: fds[0],
-        })
     } else {
         None
     };

@@ -91,6 +91,141 @@ struct Job {
     runs: usize,
 }
 
+/// Every (reading, base) experiment of a sweep, and its distinct jobs.
+struct Cells {
+    exps: Vec<Experiment>,
+    bases: Vec<BaseInfo>,
+    /// The distinct jobs and their keys, in first-seen order.
+    jobs: Vec<Job>,
+    keys: Vec<String>,
+    /// `cell_job[reading][base][method]`: the cell's job.
+    cell_job: Vec<Vec<Vec<usize>>>,
+}
+
+/// What the report needs of base `b`, from one of its experiments.
+fn base_info(sweep: &Sweep, b: usize, exp: &Experiment) -> BaseInfo {
+    let s = exp.scenario();
+    BaseInfo {
+        label: sweep.bases[b].label.clone(),
+        problem: s.problem.function.clone().unwrap_or_else(|| "biped".into()),
+        methods: s.methods.iter().map(|m| m.name.clone()).collect(),
+        paper: s
+            .paper
+            .iter()
+            .flat_map(|p| p.values.iter())
+            .filter_map(|(k, v)| v.value.map(|x| (k.clone(), x)))
+            .collect(),
+        direction: exp.problem.as_problem().direction(),
+    }
+}
+
+/// Build every (reading, base) experiment and key every cell: each key
+/// becomes one job, whichever cells share it.
+fn key_cells(sweep: &Sweep, readings: &[ReadingSpec]) -> Result<Cells> {
+    let nb = sweep.bases.len();
+    let mut c = Cells {
+        exps: Vec::with_capacity(readings.len() * nb),
+        bases: Vec::new(),
+        jobs: Vec::new(),
+        keys: Vec::new(),
+        cell_job: Vec::with_capacity(readings.len()),
+    };
+    let mut index: BTreeMap<String, usize> = BTreeMap::new();
+    for r in readings {
+        let mut per_base = Vec::with_capacity(nb);
+        for b in 0..nb {
+            let exp = Experiment::build(sweep.instantiate(r, b)?)?;
+            if c.bases.len() < nb {
+                c.bases.push(base_info(sweep, b, &exp));
+            }
+            let s = exp.scenario();
+            let mut per_method = Vec::with_capacity(s.methods.len());
+            for mi in 0..s.methods.len() {
+                let key = job_key(s, mi).context("keying a sweep cell")?;
+                let j = *index.entry(key.clone()).or_insert_with(|| {
+                    c.keys.push(key);
+                    c.jobs.push(Job {
+                        exp: c.exps.len(),
+                        method: mi,
+                        runs: s.experiment.runs,
+                    });
+                    c.jobs.len() - 1
+                });
+                per_method.push(j);
+            }
+            per_base.push(per_method);
+            c.exps.push(exp);
+        }
+        c.cell_job.push(per_base);
+    }
+    Ok(c)
+}
+
+/// The finished values of an earlier, interrupted sweep of these very jobs.
+fn load_partial(opts: &SweepOptions, jobs_hash: &str, total: usize) -> Result<Vec<f64>> {
+    let Some(p) = &opts.progress_file else {
+        return Ok(Vec::new());
+    };
+    match store::load::<Partial>(p)? {
+        Some(partial) if partial.jobs_hash == jobs_hash && partial.values.len() <= total => {
+            if opts.progress {
+                eprintln!(
+                    "sweep: continuing after {} of {total} runs ({})",
+                    partial.values.len(),
+                    p.display()
+                );
+            }
+            Ok(partial.values)
+        }
+        _ => Ok(Vec::new()),
+    }
+}
+
+/// Save `values` as the progress of the jobs hashed `jobs_hash`.
+fn save_partial(opts: &SweepOptions, jobs_hash: &str, values: &[f64]) -> Result<()> {
+    if let Some(p) = &opts.progress_file {
+        store::save(
+            p,
+            &Partial {
+                jobs_hash: jobs_hash.to_string(),
+                values: values.to_vec(),
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// The progress display of an in-memory sweep: a line every 2 s.
+struct Progress<'a> {
+    opts: &'a SweepOptions,
+    done: AtomicUsize,
+    total: usize,
+    resumed: usize,
+    t0: Instant,
+    last_print: std::sync::Mutex<Instant>,
+}
+
+impl Progress<'_> {
+    fn tick(&self) {
+        let k = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if !self.opts.progress {
+            return;
+        }
+        let mut last = self.last_print.lock().expect("progress lock");
+        if last.elapsed().as_secs_f64() >= 2.0 || k == self.total {
+            *last = Instant::now();
+            let s = self.t0.elapsed().as_secs_f64();
+            let new = k.saturating_sub(self.resumed).max(1);
+            let left = s / new as f64 * (self.total - k) as f64;
+            eprintln!(
+                "sweep: {k}/{} runs ({:.1} %), {s:.0} s, about {left:.0} s left",
+                self.total,
+                100.0 * k as f64 / self.total as f64
+            );
+        }
+    }
+}
+
 /// Run the readings of `sweep`.
 pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
     let mut readings = sweep.readings()?;
@@ -98,58 +233,8 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
         sweep.check_names(only)?;
         readings.retain(|r| only.contains(&r.name));
     }
-    let nb = sweep.bases.len();
-    // Build every (reading, base) experiment; key every cell.
-    let mut exps: Vec<Experiment> = Vec::with_capacity(readings.len() * nb);
-    let mut keys: BTreeMap<String, usize> = BTreeMap::new();
-    let mut key_list: Vec<String> = Vec::new();
-    let mut jobs: Vec<Job> = Vec::new();
-    let mut cell_job: Vec<Vec<Vec<usize>>> = Vec::with_capacity(readings.len());
-    let mut bases: Vec<BaseInfo> = Vec::new();
-    for r in &readings {
-        let mut per_base = Vec::with_capacity(nb);
-        for b in 0..nb {
-            let exp = Experiment::build(sweep.instantiate(r, b)?)?;
-            let s = exp.scenario();
-            if bases.len() < nb {
-                bases.push(BaseInfo {
-                    label: sweep.bases[b].label.clone(),
-                    problem: s.problem.function.clone().unwrap_or_else(|| "biped".into()),
-                    methods: s.methods.iter().map(|m| m.name.clone()).collect(),
-                    paper: s
-                        .paper
-                        .iter()
-                        .flat_map(|p| p.values.iter())
-                        .filter_map(|(k, v)| v.value.map(|x| (k.clone(), x)))
-                        .collect(),
-                    direction: exp.problem.as_problem().direction(),
-                });
-            }
-            let e = &s.experiment;
-            let mut per_method = Vec::with_capacity(s.methods.len());
-            for mi in 0..s.methods.len() {
-                let key = job_key(s, mi).context("keying a sweep cell")?;
-                let j = match keys.get(&key) {
-                    Some(&j) => j,
-                    None => {
-                        let j = jobs.len();
-                        keys.insert(key.clone(), j);
-                        key_list.push(key);
-                        jobs.push(Job {
-                            exp: exps.len(),
-                            method: mi,
-                            runs: e.runs,
-                        });
-                        j
-                    }
-                };
-                per_method.push(j);
-            }
-            per_base.push(per_method);
-            exps.push(exp);
-        }
-        cell_job.push(per_base);
-    }
+    let cells = key_cells(sweep, &readings)?;
+    let jobs = &cells.jobs;
     // Every (job, run) pair, flattened in job order.
     let units: Vec<(usize, usize)> = jobs
         .iter()
@@ -157,9 +242,6 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
         .flat_map(|(j, job)| (0..job.runs).map(move |r| (j, r)))
         .collect();
     let total = units.len();
-    let done = AtomicUsize::new(0);
-    let t0 = Instant::now();
-    let last_print = std::sync::Mutex::new(Instant::now());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
         .build()
@@ -169,26 +251,18 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
         "{:016x}",
         crate::seed::fnv1a(&format!(
             "{:?}",
-            (&key_list, jobs.iter().map(|j| j.runs).collect::<Vec<_>>())
+            (&cells.keys, jobs.iter().map(|j| j.runs).collect::<Vec<_>>())
         ))
     );
-    let mut values: Vec<f64> = Vec::with_capacity(total);
-    if let Some(p) = &opts.progress_file {
-        if let Some(partial) = store::load::<Partial>(p)? {
-            if partial.jobs_hash == jobs_hash && partial.values.len() <= total {
-                values = partial.values;
-                done.store(values.len(), Ordering::Relaxed);
-                if opts.progress {
-                    eprintln!(
-                        "sweep: continuing after {} of {total} runs ({})",
-                        values.len(),
-                        p.display()
-                    );
-                }
-            }
-        }
-    }
-    let resumed = values.len();
+    let mut values = load_partial(opts, &jobs_hash, total)?;
+    let progress = Progress {
+        opts,
+        done: AtomicUsize::new(values.len()),
+        total,
+        resumed: values.len(),
+        t0: Instant::now(),
+        last_print: std::sync::Mutex::new(Instant::now()),
+    };
     let chunk_len = if opts.chunk == 0 { CHUNK } else { opts.chunk };
     let mut chunks = 0;
     while values.len() < total {
@@ -196,56 +270,30 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
         chunks += 1;
         if crate::experiment::stop_requested() || hook {
             if let Some(p) = &opts.progress_file {
-                store::save(
-                    p,
-                    &Partial {
-                        jobs_hash: jobs_hash.clone(),
-                        values,
-                    },
-                )?;
+                save_partial(opts, &jobs_hash, &values)?;
                 anyhow::bail!(
                     "interrupted: {} of {total} runs are saved in {}; run the same command again to continue",
-                    done.load(Ordering::Relaxed),
+                    progress.done.load(Ordering::Relaxed),
                     p.display()
                 );
             }
             anyhow::bail!("interrupted");
         }
-        let from = values.len();
-        let to = (from + chunk_len).min(total);
+        let (from, to) = (values.len(), (values.len() + chunk_len).min(total));
         let chunk: Vec<f64> = pool.install(|| {
             units[from..to]
                 .par_iter()
                 .map(|&(j, run)| {
                     let job = &jobs[j];
-                    let v = run_one(&exps[job.exp], job.method, run);
-                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-                    if opts.progress {
-                        let mut last = last_print.lock().expect("progress lock");
-                        if last.elapsed().as_secs_f64() >= 2.0 || k == total {
-                            *last = Instant::now();
-                            let s = t0.elapsed().as_secs_f64();
-                            let new = k.saturating_sub(resumed).max(1);
-                            let left = s / new as f64 * (total - k) as f64;
-                            eprintln!(
-                                "sweep: {k}/{total} runs ({:.1} %), {s:.0} s, about {left:.0} s left",
-                                100.0 * k as f64 / total as f64
-                            );
-                        }
-                    }
+                    let v = run_one(&cells.exps[job.exp], job.method, run);
+                    progress.tick();
                     v
                 })
                 .collect()
         });
         values.extend(chunk);
-        if let (Some(p), true) = (&opts.progress_file, values.len() < total) {
-            store::save(
-                p,
-                &Partial {
-                    jobs_hash: jobs_hash.clone(),
-                    values: values.clone(),
-                },
-            )?;
+        if values.len() < total {
+            save_partial(opts, &jobs_hash, &values)?;
         }
     }
     if let Some(p) = &opts.progress_file {
@@ -255,30 +303,34 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
             Err(e) => return Err(e).with_context(|| format!("removing {}", p.display())),
         }
     }
-    let seconds = t0.elapsed().as_secs_f64();
-    // Back from the flat list to each job's runs.
-    let mut per_job: Vec<Arc<Vec<f64>>> = Vec::with_capacity(jobs.len());
+    let seconds = progress.t0.elapsed().as_secs_f64();
+    Ok(SweepResults {
+        finals: regroup(&values, &cells),
+        readings,
+        bases: cells.bases,
+        distinct_jobs: jobs.len(),
+        runs_executed: total,
+        seconds,
+    })
+}
+
+/// From the flat list of values back to each cell's runs.
+fn regroup(values: &[f64], cells: &Cells) -> Vec<Vec<Vec<Arc<Vec<f64>>>>> {
+    let mut per_job: Vec<Arc<Vec<f64>>> = Vec::with_capacity(cells.jobs.len());
     let mut at = 0;
-    for job in &jobs {
+    for job in &cells.jobs {
         per_job.push(Arc::new(values[at..at + job.runs].to_vec()));
         at += job.runs;
     }
-    let finals = cell_job
+    cells
+        .cell_job
         .iter()
         .map(|pb| {
             pb.iter()
                 .map(|pm| pm.iter().map(|&j| per_job[j].clone()).collect())
                 .collect()
         })
-        .collect();
-    Ok(SweepResults {
-        readings,
-        bases,
-        finals,
-        distinct_jobs: jobs.len(),
-        runs_executed: total,
-        seconds,
-    })
+        .collect()
 }
 
 /// The final best value of run `run` of method `mi` of `exp`: the same

@@ -352,23 +352,7 @@ impl Sweep {
             }
         }
         for (i, case) in self.spec.cases.iter().enumerate() {
-            let field = format!("sweep.cases[{i}]");
-            let name = match case.get("name") {
-                Some(toml::Value::String(s)) if !s.trim().is_empty() => s.clone(),
-                _ => {
-                    return Err(error(
-                        &self.path,
-                        &format!("{field}.name"),
-                        "every case needs a non-empty `name`",
-                    ))
-                }
-            };
-            let mut overrides = Vec::new();
-            for (k, v) in case.iter().filter(|(k, _)| *k != "name") {
-                self.check_label(k, &format!("{field}.{k}"))?;
-                overrides.push((k.clone(), v.clone()));
-            }
-            out.push(ReadingSpec { name, overrides });
+            out.push(self.case(i, case)?);
         }
         if out.len() > MAX_READINGS {
             return Err(error(
@@ -403,6 +387,27 @@ impl Sweep {
             )),
             None => Ok(()),
         }
+    }
+
+    /// Case `i` of `[[sweep.cases]]` as a reading.
+    fn case(&self, i: usize, case: &toml::Table) -> Result<ReadingSpec, ScenarioError> {
+        let field = format!("sweep.cases[{i}]");
+        let name = match case.get("name") {
+            Some(toml::Value::String(s)) if !s.trim().is_empty() => s.clone(),
+            _ => {
+                return Err(error(
+                    &self.path,
+                    &format!("{field}.name"),
+                    "every case needs a non-empty `name`",
+                ))
+            }
+        };
+        let mut overrides = Vec::new();
+        for (k, v) in case.iter().filter(|(k, _)| *k != "name") {
+            self.check_label(k, &format!("{field}.{k}"))?;
+            overrides.push((k.clone(), v.clone()));
+        }
+        Ok(ReadingSpec { name, overrides })
     }
 
     /// A `LABEL:` prefix must name a base.

@@ -27,6 +27,7 @@ use crate::experiment::store::{self, OutDir, RunRecord};
 use crate::experiment::LoadedScenario;
 use crate::experiment::Selection;
 use anyhow::{Context, Result};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -56,7 +57,7 @@ pub struct FolderReading {
     /// are (this folder, or the folder of the reading that shares the job).
     pub methods: Vec<MethodRuns>,
     /// The paper's value per method label, where the base gives one.
-    pub paper: std::collections::BTreeMap<String, f64>,
+    pub paper: BTreeMap<String, f64>,
 }
 
 /// Where the runs of one method of a reading are.
@@ -126,98 +127,127 @@ pub fn folder_readings(
     // The job of every (reading, method), and which reading runs it first:
     // over every reading of the sweep, so that `only` does not change who
     // owns a shared job.
-    let mut owners: std::collections::BTreeMap<String, String> = Default::default();
-    let mut built = Vec::new();
+    let mut owners = BTreeMap::new();
+    let mut planned = Vec::with_capacity(all.len());
     for spec in all {
-        let dir = reading_dir(out, &spec.name);
-        let mut loaded = sweep.instantiate(&spec, 0)?;
-        if let Some(more) = stored_larger_run_count(&dir, &loaded)? {
-            loaded = with_runs(&loaded, more)?;
-        }
-        let mut own = Vec::new();
-        let mut methods = Vec::new();
-        for (mi, m) in loaded.scenario.methods.iter().enumerate() {
-            let key = crate::experiment::seeding::job_key(&loaded.scenario, mi)
-                .context("keying a sweep job")?;
-            let owner = match owners.get(&key) {
-                Some(o) if sweep.spec.share_jobs => o.clone(),
-                _ => {
-                    owners.entry(key).or_insert_with(|| spec.name.clone());
-                    own.push(m.name.clone());
-                    spec.name.clone()
-                }
-            };
-            methods.push((m.clone(), owner));
-        }
-        if own.is_empty() {
-            return Err(ScenarioError {
-                file: sweep.path.clone(),
-                field: "sweep".into(),
-                line: None,
-                message: format!(
-                    "reading `{}` runs exactly the jobs of earlier readings (every method's \
-                     job is shared); list each reading once",
-                    spec.name
-                ),
-            }
-            .into());
-        }
-        let paper = loaded
-            .scenario
-            .paper
-            .iter()
-            .flat_map(|p| p.values.iter())
-            .filter_map(|(k, v)| v.value.map(|x| (k.clone(), x)))
-            .collect();
-        if own.len() < methods.len() {
-            loaded = keep_methods(&loaded, &own)?;
-        }
-        built.push((spec, dir, loaded, methods, paper));
+        planned.push(plan_reading(sweep, spec, out, &mut owners)?);
     }
     // Each reading's own experiment, then where each method's runs are.
-    let mut exps: Vec<(ReadingSpec, PathBuf, Experiment)> = Vec::new();
-    let mut rest = Vec::new();
-    for (spec, dir, loaded, methods, paper) in built {
+    let mut built: Vec<(Planned, Experiment)> = Vec::with_capacity(planned.len());
+    for mut p in planned {
+        let loaded = p.loaded.take().expect("planned with its scenario");
         let exp = Experiment::build(loaded)?;
-        exps.push((spec, dir, exp));
-        rest.push((methods, paper));
+        built.push((p, exp));
     }
-    let locate = |owner: &str, name: &str| -> Option<MethodRuns> {
-        let (_, dir, exp) = exps.iter().find(|(s, _, _)| s.name == owner)?;
-        let index = exp.scenario().methods.iter().position(|m| m.name == name)?;
-        Some(MethodRuns {
-            config: exp.scenario().methods[index].clone(),
-            owner: owner.to_string(),
-            dir: dir.clone(),
-            hash: exp.hash.clone(),
-            index,
+    let located: Vec<Vec<MethodRuns>> = built
+        .iter()
+        .map(|(p, _)| {
+            p.methods
+                .iter()
+                .map(|(m, owner)| {
+                    locate(&built, owner, &m.name).expect("every owner is a reading of the sweep")
+                })
+                .collect()
         })
-    };
-    let mut located = Vec::with_capacity(exps.len());
-    for (methods, _) in &rest {
-        let v: Vec<MethodRuns> = methods
-            .iter()
-            .map(|(m, owner)| {
-                locate(owner, &m.name).expect("every owner is a reading of the sweep")
-            })
-            .collect();
-        located.push(v);
-    }
+        .collect();
     let mut readings_out = Vec::new();
-    for (((spec, dir, exp), (_, paper)), methods) in exps.into_iter().zip(rest).zip(located) {
-        if only.is_some_and(|o| !o.contains(&spec.name)) {
+    for ((p, exp), methods) in built.into_iter().zip(located) {
+        if only.is_some_and(|o| !o.contains(&p.spec.name)) {
             continue;
         }
-        adopt_other_run_count(&dir, &exp)?;
+        adopt_other_run_count(&p.dir, &exp)?;
         readings_out.push(FolderReading {
-            spec,
-            dir,
+            spec: p.spec,
+            dir: p.dir,
             exp,
             methods,
-            paper,
+            paper: p.paper,
         });
     }
     Ok(readings_out)
+}
+
+/// A reading before its experiment is built: its scenario (less the
+/// methods whose jobs an earlier reading owns), and each method's owner.
+struct Planned {
+    spec: ReadingSpec,
+    dir: PathBuf,
+    loaded: Option<LoadedScenario>,
+    methods: Vec<(crate::optim::MethodConfig, String)>,
+    paper: BTreeMap<String, f64>,
+}
+
+/// Plan reading `spec`: key its jobs, take the ones `owners` (job key ->
+/// reading) does not have yet (all of them without `share_jobs`).
+fn plan_reading(
+    sweep: &Sweep,
+    spec: ReadingSpec,
+    out: &Path,
+    owners: &mut BTreeMap<String, String>,
+) -> Result<Planned> {
+    let dir = reading_dir(out, &spec.name);
+    let mut loaded = sweep.instantiate(&spec, 0)?;
+    if let Some(more) = stored_larger_run_count(&dir, &loaded)? {
+        loaded = with_runs(&loaded, more)?;
+    }
+    let mut own = Vec::new();
+    let mut methods = Vec::new();
+    for (mi, m) in loaded.scenario.methods.iter().enumerate() {
+        let key = crate::experiment::seeding::job_key(&loaded.scenario, mi)
+            .context("keying a sweep job")?;
+        let owner = match owners.get(&key) {
+            Some(o) if sweep.spec.share_jobs => o.clone(),
+            _ => {
+                owners.entry(key).or_insert_with(|| spec.name.clone());
+                own.push(m.name.clone());
+                spec.name.clone()
+            }
+        };
+        methods.push((m.clone(), owner));
+    }
+    if own.is_empty() {
+        return Err(ScenarioError {
+            file: sweep.path.clone(),
+            field: "sweep".into(),
+            line: None,
+            message: format!(
+                "reading `{}` runs exactly the jobs of earlier readings (every method's \
+                 job is shared); list each reading once",
+                spec.name
+            ),
+        }
+        .into());
+    }
+    let paper = loaded
+        .scenario
+        .paper
+        .iter()
+        .flat_map(|p| p.values.iter())
+        .filter_map(|(k, v)| v.value.map(|x| (k.clone(), x)))
+        .collect();
+    if own.len() < methods.len() {
+        loaded = keep_methods(&loaded, &own)?;
+    }
+    Ok(Planned {
+        spec,
+        dir,
+        loaded: Some(loaded),
+        methods,
+        paper,
+    })
+}
+
+/// Where the runs of method `name` of reading `owner` are.
+fn locate(built: &[(Planned, Experiment)], owner: &str, name: &str) -> Option<MethodRuns> {
+    let (p, exp) = built.iter().find(|(p, _)| p.spec.name == owner)?;
+    let index = exp.scenario().methods.iter().position(|m| m.name == name)?;
+    Some(MethodRuns {
+        config: exp.scenario().methods[index].clone(),
+        owner: owner.to_string(),
+        dir: p.dir.clone(),
+        hash: exp.hash.clone(),
+        index,
+    })
 }
 
 /// `loaded` with only the methods named in `keep` (and their paper values).
@@ -495,6 +525,27 @@ impl std::fmt::Display for Estimate {
     }
 }
 
+/// Run slice `run` of reading `r` (its folder, resumed where it stopped,
+/// checkpointed after every generation) on `threads` threads.
+fn run_slice(r: &FolderReading, run: usize, threads: usize) -> Result<RunOutcome> {
+    let opts = RunOptions {
+        out: r.dir.clone(),
+        threads: Some(threads),
+        resume: true,
+        force: false,
+        selection: Selection::Runs {
+            start: run,
+            end: run + 1,
+        },
+        quiet: true,
+        timing: true,
+        checkpoint_interval: Duration::ZERO,
+        generation_delay: None,
+        trace: false,
+    };
+    runner::run(&r.exp, &opts).with_context(|| format!("reading `{}`, run {run}", r.spec.name))
+}
+
 /// Run every (round, reading) slice not yet finished, round by round.
 pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<FolderOutcome> {
     let slices = all_slices(readings);
@@ -544,24 +595,7 @@ pub fn run_folders(readings: &[FolderReading], opts: &FolderOptions) -> Result<F
                 let r = &readings[i];
                 let _guard = busy[i].lock().expect("reading lock");
                 let t = Instant::now();
-                let opts_run = RunOptions {
-                    out: r.dir.clone(),
-                    threads: Some(slice_threads),
-                    resume: true,
-                    force: false,
-                    selection: Selection::Runs {
-                        start: run,
-                        end: run + 1,
-                    },
-                    quiet: true,
-                    timing: true,
-                    checkpoint_interval: Duration::ZERO,
-                    generation_delay: None,
-                    trace: false,
-                };
-                match runner::run(&r.exp, &opts_run)
-                    .with_context(|| format!("reading `{}`, run {run}", r.spec.name))
-                {
+                match run_slice(r, run, slice_threads) {
                     Ok(RunOutcome::Interrupted { .. }) => return,
                     Ok(_) if stop_requested() => return,
                     Ok(_) => {}
