@@ -211,8 +211,118 @@ fn main() {
         "  NEPSO asynchronous / synchronous per run:     {:.2}  (target <= 1.2)",
         asynchronous.0 / nep.0
     );
+    copy_gains(problem.as_ref(), rounds, batch);
     #[cfg(feature = "cli")]
     sweep_throughput();
+}
+
+/// What each hand-written vector copy (`nepso::simd`) gains: the run of the
+/// method it serves with the copy on and off, interleaved round by round
+/// (a copy switched off falls back to the next one, as if it were deleted),
+/// the gain as a share of the run with it off. A copy the CPU cannot run is
+/// reported as such.
+fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
+    use nepso::simd::{enabled, set_enabled, VectorCopy};
+    let nepso = MethodConfig::table5(Algorithm::Nepso);
+    let canonical = MethodConfig::table5(Algorithm::Canonical);
+    let asynchronous = SwarmOptions {
+        update: UpdateOrder::Asynchronous,
+        ..SwarmOptions::default()
+    };
+    let default = SwarmOptions::default();
+    let cases: [(VectorCopy, &str, &MethodConfig, &SwarmOptions); 7] = [
+        (
+            VectorCopy::ChachaAvx512,
+            "canonical PSO",
+            &canonical,
+            &default,
+        ),
+        (
+            VectorCopy::ChachaAvx2,
+            "canonical PSO",
+            &canonical,
+            &default,
+        ),
+        (VectorCopy::StepAvx2, "canonical PSO", &canonical, &default),
+        (VectorCopy::KernelAvx512, "NEPSO", &nepso, &default),
+        (VectorCopy::KernelAvx2, "NEPSO", &nepso, &default),
+        (VectorCopy::LaneSumsAvx2, "NEPSO", &nepso, &default),
+        (
+            VectorCopy::AsyncStepAvx2,
+            "NEPSO asynchronous",
+            &nepso,
+            &asynchronous,
+        ),
+    ];
+    println!("vector copies: gain of a run with the copy on, against off (median of {rounds} interleaved rounds x {batch} runs)");
+    let mut sink = 0.0;
+    for (copy, label, method, options) in cases {
+        let solver = build_solver(method, options).expect("table 5 is valid");
+        // Whether the copy runs here at all: off and on must differ in the
+        // path taken, which the CPU decides (a copy needs its features).
+        let (mut on, mut off) = (Vec::new(), Vec::new());
+        for round in 0..=rounds {
+            for state in [true, false] {
+                set_enabled(copy, state);
+                let mut t = 0.0;
+                for r in 0..batch {
+                    let (tt, _, best) = timed_run(solver.as_ref(), problem, r, false);
+                    t += tt;
+                    sink += best;
+                }
+                if round > 0 {
+                    let us = t * 1e6 / batch as f64;
+                    if state {
+                        on.push(us);
+                    } else {
+                        off.push(us);
+                    }
+                }
+            }
+        }
+        set_enabled(copy, true);
+        debug_assert!(enabled(copy));
+        let (a, b) = (median(&mut on), median(&mut off));
+        println!(
+            "  {:<16} {:<20} on {a:>8.1} us  off {b:>8.1} us  gain {:>5.1} %{}",
+            copy.name(),
+            label,
+            100.0 * (b - a) / b,
+            if runs_here(copy) {
+                ""
+            } else {
+                "  (this CPU cannot run it)"
+            }
+        );
+    }
+    black_box(sink);
+}
+
+/// Whether this CPU has the features of `copy` (else on and off take the
+/// same path, and the gain is noise).
+fn runs_here(copy: nepso::simd::VectorCopy) -> bool {
+    use nepso::simd::VectorCopy::*;
+    #[cfg(target_arch = "x86_64")]
+    {
+        let avx2 = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+        let avx512 = std::is_x86_feature_detected!("avx512f");
+        let dq = avx512
+            && std::is_x86_feature_detected!("avx512vl")
+            && std::is_x86_feature_detected!("avx512dq");
+        match copy {
+            ChachaAvx512 => dq,
+            // Used only where the AVX-512 copy is not.
+            ChachaAvx2 => avx2 && !dq,
+            KernelAvx512 => avx512 && avx2,
+            KernelAvx2 => avx2 && !avx512,
+            LaneSumsAvx2 | StepAvx2 | AsyncStepAvx2 => avx2,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = copy;
+        false
+    }
 }
 
 #[cfg(feature = "cli")]

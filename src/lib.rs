@@ -30,6 +30,7 @@
 pub mod functions;
 pub mod optim;
 pub mod seed;
+pub mod simd;
 pub mod stats;
 
 // The robot floor (feature `biped`).

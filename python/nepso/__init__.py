@@ -14,7 +14,12 @@
 Everything is computed by the Rust library; this package only binds it.
 """
 
-from . import biped, functions
+from . import functions
+
+try:  # absent from an optimiser-only build (maturin build --no-default-features)
+    from . import biped
+except ImportError:  # pragma: no cover
+    biped = None
 from ._nepso import (
     ALGORITHMS,
     DEFAULT_PROFILE,

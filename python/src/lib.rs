@@ -12,6 +12,7 @@
 
 use pyo3::prelude::*;
 
+#[cfg(feature = "biped")]
 mod biped;
 mod convert;
 mod functions;
@@ -66,6 +67,7 @@ fn _nepso(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     optimizer::register(m)?;
     functions::register(m)?;
+    #[cfg(feature = "biped")]
     biped::register(m)?;
     Ok(())
 }

@@ -41,6 +41,10 @@ pub struct RunArgs {
     /// no other output; costs one extra evaluation per NEPSO generation.
     #[arg(long)]
     pub trace: bool,
+    /// With `--trace`: also draw the trace figure at BASE (`.svg`, `.png`)
+    /// once every job is finished, e.g. results/cpg-study/nepso-diagnosis.
+    #[arg(long, value_name = "BASE", requires = "trace")]
+    pub trace_figure: Option<PathBuf>,
     /// Test hook: sleep this many milliseconds after every generation.
     #[arg(long, hide = true)]
     pub generation_delay_ms: Option<u64>,
@@ -91,6 +95,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
         checkpoint_interval: Duration::from_secs_f64(args.flags.checkpoint_secs),
     };
     let outcome = experiment::run(&exp, &opts)?;
+    if let (Some(base), RunOutcome::Complete(_)) = (&args.trace_figure, &outcome) {
+        let records = outputs::load_records(&exp, &experiment::store::OutDir::new(&opts.out))?;
+        experiment::trace::figure(&records, base)?;
+        eprintln!("wrote {}.svg/.png", base.display());
+    }
     report(&exp, &opts, &args.scenario, outcome)
 }
 

@@ -12,6 +12,7 @@
 use super::options::{Bandwidth, Sampling};
 use super::problem::Direction;
 use super::rules::Draws;
+use crate::simd::{enabled, VectorCopy};
 use serde::{Deserialize, Serialize};
 
 /// The experience repository: positions (normalised) and finite values of
@@ -297,7 +298,8 @@ impl Repository {
             return false;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx512f")
+        if enabled(VectorCopy::KernelAvx512)
+            && std::is_x86_feature_detected!("avx512f")
             && std::is_x86_feature_detected!("avx2")
             && std::is_x86_feature_detected!("fma")
         {
@@ -307,7 +309,10 @@ impl Repository {
             return true;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if enabled(VectorCopy::KernelAvx2)
+            && std::is_x86_feature_detected!("avx2")
+            && std::is_x86_feature_detected!("fma")
+        {
             // SAFETY: the CPU supports AVX2 and FMA (checked just above). The
             // copy runs the same Rust code (its lane sums written with AVX2
             // intrinsics, the same operations lane by lane); Rust never
@@ -451,7 +456,7 @@ impl Repository {
             for ei in e.iter_mut() {
                 *ei = exp_nonpositive(min - *ei);
             }
-            let (num, den) = if AVX2_SUMS {
+            let (num, den) = if AVX2_SUMS && enabled(VectorCopy::LaneSumsAvx2) {
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: only the AVX2 and AVX-512 copies, which require
                 // AVX2, instantiate AVX2_SUMS = true.

@@ -121,9 +121,21 @@ impl<'a> WideStream<'a> {
         k
     }
 
-    /// The stream with the fastest block function this CPU has.
+    /// The vector block function to use: the fastest this CPU has among
+    /// those switched on ([`crate::simd`]); `None` without one (a caller
+    /// then draws from the generator directly).
+    pub fn preferred() -> Option<Kernel> {
+        use crate::simd::{enabled, VectorCopy};
+        match Self::fastest()? {
+            Kernel::Avx512 if enabled(VectorCopy::ChachaAvx512) => Some(Kernel::Avx512),
+            Kernel::Portable => None,
+            _ => enabled(VectorCopy::ChachaAvx2).then_some(Kernel::Avx2),
+        }
+    }
+
+    /// The stream with the preferred block function ([`Self::preferred`]).
     pub fn new(rng: &'a mut SearchRng) -> Self {
-        Self::with_kernel(rng, Self::fastest().unwrap_or(Kernel::Portable))
+        Self::with_kernel(rng, Self::preferred().unwrap_or(Kernel::Portable))
     }
 
     /// The stream with a chosen block function (for tests and benchmarks).

@@ -1,30 +1,37 @@
 //! The copies of the step compiled for this CPU: AVX2 and FMA, with the
 //! wide stream of the generator's words where the CPU has it. The same IEEE
 //! operations in the same order in every copy (Rust never fuses or
-//! reorders them), so the same bits; `tests/swarm_draw_paths.rs` compares
+//! reorders them), so the same bits; `tests/optim_draw_paths.rs` compares
 //! every copy the CPU can run with the portable one.
 
 use super::state::SwarmState;
 use super::SwarmSolver;
 use crate::seed::{SearchRng, WideStream};
+use crate::simd::{enabled, VectorCopy};
 
 impl SwarmSolver {
     /// [`SwarmSolver::step`] in its fastest copy for this CPU: the same
     /// bits and the same generator state after it in every copy.
     pub(super) fn step_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
+        if WideStream::preferred().is_none() {
+            self.step(s, rng);
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         {
-            if WideStream::fastest().is_some()
+            if enabled(VectorCopy::StepAvx2)
                 && std::is_x86_feature_detected!("avx2")
                 && std::is_x86_feature_detected!("fma")
             {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above); the
-                // stream picks a block function the CPU has (`fastest`).
+                // stream picks a block function the CPU has (`preferred`).
                 unsafe { self.step_wide(s, rng) };
                 return;
             }
         }
-        self.step(s, rng);
+        // The wide stream without the AVX2 copy of the step (only when that
+        // copy is switched off: every vector CPU has AVX2).
+        self.step_drawn_first(s, &mut WideStream::new(rng));
     }
 
     /// [`SwarmSolver::step_one`], at particle 0 (which draws the whole
@@ -34,7 +41,10 @@ impl SwarmSolver {
     pub(super) fn step_one_dispatch(&self, s: &mut SwarmState, rng: &mut SearchRng) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            if enabled(VectorCopy::AsyncStepAvx2)
+                && std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("fma")
+            {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
                 unsafe { self.step_one_avx2(s, rng) };
                 return;
@@ -46,7 +56,7 @@ impl SwarmSolver {
     /// [`SwarmSolver::step_one_dispatch`]'s choice of source.
     #[inline(always)]
     pub(super) fn step_one_any(&self, s: &mut SwarmState, rng: &mut SearchRng) {
-        if s.cursor == 0 && WideStream::fastest().is_some() {
+        if s.cursor == 0 && WideStream::preferred().is_some() {
             self.step_one(s, &mut WideStream::new(rng));
         } else {
             self.step_one(s, rng);

@@ -350,7 +350,7 @@ impl SwarmSolver {
     /// Whether [`SwarmSolver::attractors`] gives every particle the same
     /// `a` and the same `b`: `a` is the gbest under eq. (18) with an e_best
     /// (otherwise each particle's own pbest), and `b` is shared except for
-    /// a ring's lbest. `tests/swarm_draw_paths.rs` fails if the two disagree.
+    /// a ring's lbest. `tests/optim_draw_paths.rs` fails if the two disagree.
     #[inline(always)]
     pub(super) fn shared_attractors(&self, eq18: bool, has_ebest: bool) -> (bool, bool) {
         let a = matches!(self.rule, Rule::Nepso { .. }) && eq18 && has_ebest;
