@@ -219,8 +219,10 @@ fn main() {
 /// What each hand-written vector copy (`nepso::simd`) gains: the run of the
 /// method it serves with the copy on and off, interleaved round by round
 /// (a copy switched off falls back to the next one, as if it were deleted),
-/// the gain as a share of the run with it off. A copy the CPU cannot run is
-/// reported as such.
+/// the gain as a share of the run with it off. The AVX2 copies that an
+/// AVX-512 CPU does not use are measured as on an AVX2 CPU: with their
+/// AVX-512 sibling switched off. A copy the CPU cannot run is reported as
+/// such.
 fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
     use nepso::simd::{enabled, set_enabled, VectorCopy};
     let nepso = MethodConfig::table5(Algorithm::Nepso);
@@ -230,33 +232,41 @@ fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
         ..SwarmOptions::default()
     };
     let default = SwarmOptions::default();
-    let cases: [(VectorCopy, &str, &MethodConfig, &SwarmOptions); 7] = [
-        (
-            VectorCopy::ChachaAvx512,
-            "canonical PSO",
-            &canonical,
-            &default,
-        ),
+    type Case<'a> = (
+        VectorCopy,
+        Option<VectorCopy>,
+        &'a str,
+        &'a MethodConfig,
+        &'a SwarmOptions,
+    );
+    let (c, n, a) = ("canonical PSO", "NEPSO", "NEPSO asynchronous");
+    let cases: [Case; 7] = [
+        (VectorCopy::ChachaAvx512, None, c, &canonical, &default),
         (
             VectorCopy::ChachaAvx2,
-            "canonical PSO",
+            Some(VectorCopy::ChachaAvx512),
+            c,
             &canonical,
             &default,
         ),
-        (VectorCopy::StepAvx2, "canonical PSO", &canonical, &default),
-        (VectorCopy::KernelAvx512, "NEPSO", &nepso, &default),
-        (VectorCopy::KernelAvx2, "NEPSO", &nepso, &default),
-        (VectorCopy::LaneSumsAvx2, "NEPSO", &nepso, &default),
+        (VectorCopy::StepAvx2, None, c, &canonical, &default),
+        (VectorCopy::KernelAvx512, None, n, &nepso, &default),
         (
-            VectorCopy::AsyncStepAvx2,
-            "NEPSO asynchronous",
+            VectorCopy::KernelAvx2,
+            Some(VectorCopy::KernelAvx512),
+            n,
             &nepso,
-            &asynchronous,
+            &default,
         ),
+        (VectorCopy::LaneSumsAvx2, None, n, &nepso, &default),
+        (VectorCopy::AsyncStepAvx2, None, a, &nepso, &asynchronous),
     ];
     println!("vector copies: gain of a run with the copy on, against off (median of {rounds} interleaved rounds x {batch} runs)");
     let mut sink = 0.0;
-    for (copy, label, method, options) in cases {
+    for (copy, sibling_off, label, method, options) in cases {
+        if let Some(s) = sibling_off {
+            set_enabled(s, false);
+        }
         let solver = build_solver(method, options).expect("table 5 is valid");
         // Whether the copy runs here at all: off and on must differ in the
         // path taken, which the CPU decides (a copy needs its features).
@@ -281,6 +291,9 @@ fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
             }
         }
         set_enabled(copy, true);
+        if let Some(s) = sibling_off {
+            set_enabled(s, true);
+        }
         debug_assert!(enabled(copy));
         let (a, b) = (median(&mut on), median(&mut off));
         println!(
@@ -311,10 +324,9 @@ fn runs_here(copy: nepso::simd::VectorCopy) -> bool {
             && std::is_x86_feature_detected!("avx512dq");
         match copy {
             ChachaAvx512 => dq,
-            // Used only where the AVX-512 copy is not.
-            ChachaAvx2 => avx2 && !dq,
+            ChachaAvx2 => avx2,
             KernelAvx512 => avx512 && avx2,
-            KernelAvx2 => avx2 && !avx512,
+            KernelAvx2 => avx2,
             LaneSumsAvx2 | StepAvx2 | AsyncStepAvx2 => avx2,
         }
     }

@@ -142,7 +142,7 @@ def test_bad_input_gives_the_library_message():
         make(interpretation={"velocity_clamp": -1.0})
     with pytest.raises(ValueError, match=r"field `alpha`: not used by algorithm Canonical"):
         make("canonical", alpha=1.0)
-    with pytest.raises(ValueError, match=r"field `swarm`: got 1"):
+    with pytest.raises(ValueError, match=r"field `swarm`: 1 is below the minimum 2"):
         make(swarm=1)
     with pytest.raises(ValueError, match=r"bounds: component 0: need finite lower < upper"):
         nepso.Optimizer("random", [(1, 0)], swarm=5, generations=2, seed=0)

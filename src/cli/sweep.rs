@@ -235,6 +235,27 @@ fn write_table11(
         ),
         &table11::rate_groups(&scores, FIGURE_TOP, rank),
     )?;
+    if rank == crate::experiment::sweep::RankBy::WalkShape {
+        // Fig. 17 of `base` and of the best readings.
+        let dir = PathBuf::from(format!("{}-fig17", out.display()));
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let order = table11::ranking(&scores, rank);
+        let names: Vec<&str> = std::iter::once("base")
+            .chain(
+                order
+                    .iter()
+                    .take(FIGURE_TOP)
+                    .map(|&i| scores[i].reading.as_str()),
+            )
+            .collect();
+        for r in readings
+            .iter()
+            .filter(|r| names.contains(&r.spec.name.as_str()))
+        {
+            let stem = dir.join(r.spec.name.replace(['/', '\\'], "_"));
+            table11::reading_figure(r, &stem)?;
+        }
+    }
     print!("{}", table11::table_markdown(&scores, rank));
     eprintln!(
         "{} of {} readings have finished runs -> {}, {} and {}.svg/.png",

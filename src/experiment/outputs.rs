@@ -303,13 +303,66 @@ pub fn mean_curves(exp: &Experiment, records: &[RunRecord]) -> Vec<(String, Vec<
         .collect()
 }
 
-/// The convergence panel of a biped search (Fig. 17): per method, the
-/// median best-so-far over the runs with its interquartile band, the best
-/// run (the highest final value; ties: the lowest run index) dashed, and
-/// the paper's final value marked at the last generation.
+/// One method's series of the Fig. 17 figure: the median best-so-far over
+/// `runs` with its interquartile band, the best run (by final value, the
+/// first on ties, as `best-params.csv` picks it) dashed, and the paper's
+/// final value marked at the last generation.
+pub fn band_series(
+    label: &str,
+    color: usize,
+    runs: &[&RunRecord],
+    paper: Option<f64>,
+    direction: Direction,
+) -> crate::plot::BandSeries {
+    let len = runs.iter().map(|r| r.curve.len()).max().unwrap_or(0);
+    let quantiles = (0..len)
+        .filter_map(|g| {
+            let vals: Vec<&CurveRow> = runs.iter().filter_map(|r| r.curve.get(g)).collect();
+            let v: Vec<f64> = vals.iter().map(|c| c.best_fitness).collect();
+            let (a, med, b) = crate::plot::quartiles(&v)?;
+            Some((vals[0].generation as f64, a, med, b))
+        })
+        .collect();
+    let best = runs.iter().filter(|r| r.best.is_some()).fold(
+        None,
+        |acc: Option<&&RunRecord>, r| match acc {
+            Some(a) if !direction.better(final_best(r), final_best(a)) => Some(a),
+            _ => Some(r),
+        },
+    );
+    let last = runs
+        .iter()
+        .flat_map(|r| r.curve.last())
+        .map(|c| c.generation)
+        .max();
+    crate::plot::BandSeries {
+        label: format!("{label} ({} runs)", runs.len()),
+        color,
+        quantiles,
+        best: best
+            .map(|r| {
+                r.curve
+                    .iter()
+                    .map(|c| (c.generation as f64, c.best_fitness))
+                    .collect()
+            })
+            .unwrap_or_default(),
+        mark: paper.zip(last).map(|(v, g)| (g as f64, v)),
+    }
+}
+
+/// The Fig. 17 panel's title.
+pub fn search_panel_title(with_paper: bool) -> String {
+    format!(
+        "median and interquartile band over the runs; best run dashed{}",
+        if with_paper { "; ▲ the paper" } else { "" }
+    )
+}
+
+/// The convergence panel of a biped search (Fig. 17): a [`band_series`]
+/// per method.
 pub fn search_panel(exp: &Experiment, records: &[RunRecord]) -> crate::plot::Panel {
     let direction = exp.problem.as_problem().direction();
-    let best = best_per_method(exp, records, direction);
     let paper = exp.scenario().paper.as_ref();
     let series = exp
         .scenario()
@@ -318,51 +371,14 @@ pub fn search_panel(exp: &Experiment, records: &[RunRecord]) -> crate::plot::Pan
         .enumerate()
         .map(|(mi, m)| {
             let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
-            let len = mine.iter().map(|r| r.curve.len()).max().unwrap_or(0);
-            let quantiles = (0..len)
-                .filter_map(|g| {
-                    let vals: Vec<&CurveRow> = mine.iter().filter_map(|r| r.curve.get(g)).collect();
-                    let v: Vec<f64> = vals.iter().map(|c| c.best_fitness).collect();
-                    let (a, med, b) = crate::plot::quartiles(&v)?;
-                    Some((vals[0].generation as f64, a, med, b))
-                })
-                .collect();
-            let best_curve = best[mi]
-                .map(|r| {
-                    r.curve
-                        .iter()
-                        .map(|c| (c.generation as f64, c.best_fitness))
-                        .collect()
-                })
-                .unwrap_or_default();
-            let last = mine
-                .iter()
-                .flat_map(|r| r.curve.last())
-                .map(|c| c.generation)
-                .max();
-            let mark = paper
+            let value = paper
                 .and_then(|p| p.values.get(&m.name))
-                .and_then(|v| v.value)
-                .zip(last)
-                .map(|(v, g)| (g as f64, v));
-            crate::plot::BandSeries {
-                label: format!("{} ({} runs)", m.name, mine.len()),
-                color: mi,
-                quantiles,
-                best: best_curve,
-                mark,
-            }
+                .and_then(|v| v.value);
+            band_series(&m.name, mi, &mine, value, direction)
         })
         .collect();
     crate::plot::Panel {
-        title: format!(
-            "median and interquartile band over the runs; best run dashed{}",
-            if paper.is_some() {
-                "; ▲ the paper"
-            } else {
-                ""
-            }
-        ),
+        title: search_panel_title(paper.is_some()),
         y_label: "best fitness (higher is better)".into(),
         series,
     }

@@ -376,6 +376,45 @@ pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingSc
     }))
 }
 
+/// Fig. 17 of reading `r` at `stem` (`.svg`, `.png`): every method, its
+/// own runs and the shared ones, over the runs finished for every method
+/// (the median with its interquartile band, the best run dashed, the
+/// paper's value marked).
+pub fn reading_figure(r: &FolderReading, stem: &std::path::Path) -> Result<()> {
+    use crate::experiment::outputs::{band_series, search_panel_title};
+    let n_runs = r.exp.scenario().experiment.runs;
+    let mut records = Vec::with_capacity(r.methods.len());
+    for m in &r.methods {
+        records.push(m.records(n_runs)?);
+    }
+    let runs: BTreeSet<usize> = (0..n_runs)
+        .filter(|&run| records.iter().all(|recs| recs.iter().any(|x| x.run == run)))
+        .collect();
+    let direction = r.exp.problem.as_problem().direction();
+    let series = r
+        .methods
+        .iter()
+        .zip(&records)
+        .enumerate()
+        .map(|(i, (m, recs))| {
+            let mine: Vec<&RunRecord> = recs.iter().filter(|x| runs.contains(&x.run)).collect();
+            let paper = r.paper.get(&m.config.name).copied();
+            band_series(&m.config.name, i, &mine, paper, direction)
+        })
+        .collect();
+    let panel = crate::plot::Panel {
+        title: search_panel_title(!r.paper.is_empty()),
+        y_label: "best fitness (higher is better)".into(),
+        series,
+    };
+    crate::plot::bands(
+        stem,
+        &format!("`{}`: Fig. 17 ({} seeds)", r.spec.name, runs.len()),
+        &[panel],
+        1,
+    )
+}
+
 fn num(v: f64) -> String {
     if v.is_nan() {
         String::new()
