@@ -227,10 +227,6 @@ fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
     use nepso::simd::{enabled, set_enabled, VectorCopy};
     let nepso = MethodConfig::table5(Algorithm::Nepso);
     let canonical = MethodConfig::table5(Algorithm::Canonical);
-    let asynchronous = SwarmOptions {
-        update: UpdateOrder::Asynchronous,
-        ..SwarmOptions::default()
-    };
     let default = SwarmOptions::default();
     type Case<'a> = (
         VectorCopy,
@@ -239,8 +235,8 @@ fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
         &'a MethodConfig,
         &'a SwarmOptions,
     );
-    let (c, n, a) = ("canonical PSO", "NEPSO", "NEPSO asynchronous");
-    let cases: [Case; 7] = [
+    let (c, n) = ("canonical PSO", "NEPSO");
+    let cases: [Case; 4] = [
         (VectorCopy::ChachaAvx512, None, c, &canonical, &default),
         (
             VectorCopy::ChachaAvx2,
@@ -249,7 +245,6 @@ fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
             &canonical,
             &default,
         ),
-        (VectorCopy::StepAvx2, None, c, &canonical, &default),
         (VectorCopy::KernelAvx512, None, n, &nepso, &default),
         (
             VectorCopy::KernelAvx2,
@@ -258,8 +253,6 @@ fn copy_gains(problem: &dyn Problem, rounds: usize, batch: u64) {
             &nepso,
             &default,
         ),
-        (VectorCopy::LaneSumsAvx2, None, n, &nepso, &default),
-        (VectorCopy::AsyncStepAvx2, None, a, &nepso, &asynchronous),
     ];
     println!("vector copies: gain of a run with the copy on, against off (median of {rounds} interleaved rounds x {batch} runs)");
     let mut sink = 0.0;
@@ -327,7 +320,6 @@ fn runs_here(copy: nepso::simd::VectorCopy) -> bool {
             ChachaAvx2 => avx2,
             KernelAvx512 => avx512 && avx2,
             KernelAvx2 => avx2,
-            LaneSumsAvx2 | StepAvx2 | AsyncStepAvx2 => avx2,
         }
     }
     #[cfg(not(target_arch = "x86_64"))]

@@ -1,5 +1,7 @@
 //! The hand-written vector copies of the optimiser floor, and a switch for
-//! each. Every copy gives the same bits as the portable code (tests compare
+//! each. Four are left: the copies that gained less than 3 % of a run (the
+//! kernel's AVX2 lane sums, the AVX2 copies of the synchronous and the
+//! asynchronous step) were removed (docs/performance.md). Every copy gives the same bits as the portable code (tests compare
 //! them on every CPU that can run them), so a switch changes only the time:
 //! it exists so that a benchmark can measure what a copy gains
 //! (`cargo bench --bench optimisers`, table in docs/performance.md), and so
@@ -25,26 +27,15 @@ pub enum VectorCopy {
     KernelAvx512,
     /// The kernel smoother compiled for AVX2 and FMA.
     KernelAvx2,
-    /// The kernel's lane sums with AVX2 intrinsics (inside either kernel
-    /// copy).
-    LaneSumsAvx2,
-    /// The synchronous step compiled for AVX2 and FMA, drawing from the
-    /// wide stream (`optim::swarm::dispatch`).
-    StepAvx2,
-    /// The asynchronous step compiled for AVX2 and FMA.
-    AsyncStepAvx2,
 }
 
 impl VectorCopy {
     /// Every copy.
-    pub const ALL: [VectorCopy; 7] = [
+    pub const ALL: [VectorCopy; 4] = [
         VectorCopy::ChachaAvx512,
         VectorCopy::ChachaAvx2,
         VectorCopy::KernelAvx512,
         VectorCopy::KernelAvx2,
-        VectorCopy::LaneSumsAvx2,
-        VectorCopy::StepAvx2,
-        VectorCopy::AsyncStepAvx2,
     ];
 
     /// Its name in `NEPSO_SIMD_OFF`.
@@ -54,9 +45,6 @@ impl VectorCopy {
             VectorCopy::ChachaAvx2 => "chacha-avx2",
             VectorCopy::KernelAvx512 => "kernel-avx512",
             VectorCopy::KernelAvx2 => "kernel-avx2",
-            VectorCopy::LaneSumsAvx2 => "lane-sums-avx2",
-            VectorCopy::StepAvx2 => "step-avx2",
-            VectorCopy::AsyncStepAvx2 => "async-step-avx2",
         }
     }
 
@@ -124,8 +112,8 @@ mod tests {
         assert_eq!(parse("nonsense"), 0);
         assert_eq!(parse("all"), (1 << VectorCopy::ALL.len()) - 1);
         assert_eq!(
-            parse("kernel-avx2, step-avx2"),
-            VectorCopy::KernelAvx2.bit() | VectorCopy::StepAvx2.bit()
+            parse("kernel-avx2, chacha-avx2"),
+            VectorCopy::KernelAvx2.bit() | VectorCopy::ChachaAvx2.bit()
         );
         let mut names: Vec<&str> = VectorCopy::ALL.iter().map(|c| c.name()).collect();
         names.sort_unstable();

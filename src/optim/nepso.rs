@@ -314,16 +314,15 @@ impl Repository {
             && std::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU supports AVX2 and FMA (checked just above). The
-            // copy runs the same Rust code (its lane sums written with AVX2
-            // intrinsics, the same operations lane by lane); Rust never
-            // fuses or reorders floating-point operations on its own, and
+            // copy runs the same Rust code; Rust never fuses or reorders
+            // floating-point operations on its own, and
             // the explicit `mul_add`s are correctly rounded everywhere
             // (hardware FMA here, libm's `fma` in the portable copy), so all
             // copies give identical bits.
             unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) };
             return true;
         }
-        self.estimate_many_impl::<false>(samples, q, base, scratch, out);
+        self.estimate_many_impl(samples, q, base, scratch, out);
         true
     }
 
@@ -342,7 +341,7 @@ impl Repository {
         if self.len == 0 {
             return;
         }
-        self.estimate_many_impl::<false>(samples, q, base, scratch, out);
+        self.estimate_many_impl(samples, q, base, scratch, out);
     }
 
     /// [`Repository::estimate_many`] from every copy this CPU can run
@@ -362,7 +361,7 @@ impl Repository {
             return out;
         }
         let mut o = vec![0.0; k];
-        self.estimate_many_impl::<false>(samples, q, base, &mut scratch, &mut o);
+        self.estimate_many_impl(samples, q, base, &mut scratch, &mut o);
         out.push(("portable", o));
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
@@ -384,8 +383,7 @@ impl Repository {
         out
     }
 
-    /// [`Repository::estimate_many`] compiled with AVX-512F enabled (the
-    /// lane sums on 256-bit registers, as in the AVX2 copy).
+    /// [`Repository::estimate_many`] compiled with AVX-512F enabled.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx512f,fma")]
     fn estimate_many_avx512(
@@ -396,7 +394,7 @@ impl Repository {
         scratch: &mut Vec<f64>,
         out: &mut [f64],
     ) {
-        self.estimate_many_impl::<true>(samples, q, base, scratch, out);
+        self.estimate_many_impl(samples, q, base, scratch, out);
     }
 
     /// [`Repository::estimate_many`] compiled with AVX2 enabled.
@@ -410,11 +408,11 @@ impl Repository {
         scratch: &mut Vec<f64>,
         out: &mut [f64],
     ) {
-        self.estimate_many_impl::<true>(samples, q, base, scratch, out);
+        self.estimate_many_impl(samples, q, base, scratch, out);
     }
 
     #[inline(always)]
-    fn estimate_many_impl<const AVX2_SUMS: bool>(
+    fn estimate_many_impl(
         &self,
         samples: &[f64],
         q: &[f64],
@@ -456,18 +454,7 @@ impl Repository {
             for ei in e.iter_mut() {
                 *ei = exp_nonpositive(min - *ei);
             }
-            let (num, den) = if AVX2_SUMS && enabled(VectorCopy::LaneSumsAvx2) {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: only the AVX2 and AVX-512 copies, which require
-                // AVX2, instantiate AVX2_SUMS = true.
-                unsafe {
-                    weighted_sums_avx2(e, values)
-                }
-                #[cfg(not(target_arch = "x86_64"))]
-                weighted_sums(e, values)
-            } else {
-                weighted_sums(e, values)
-            };
+            let (num, den) = weighted_sums(e, values);
             let g = num / den;
             *o = if g.is_finite() {
                 g
@@ -628,44 +615,6 @@ fn weighted_sums(w: &[f64], r: &[f64]) -> (f64, f64) {
         }
     }
     combine_lanes(num, den, w, r)
-}
-
-/// [`weighted_sums`] with the lanes on AVX2 registers (four lanes each):
-/// the compiler's SLP vectoriser puts the arrays of `weighted_sums` on
-/// 128-bit registers in the AVX2 copy. The same IEEE additions and
-/// products, lane by lane in the same order (a product, then an add: no
-/// fusing), and the same combination, so the same bits.
-///
-/// # Safety
-/// The CPU must support AVX2; `r` must be at least as long as `w`.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn weighted_sums_avx2(w: &[f64], r: &[f64]) -> (f64, f64) {
-    use std::arch::x86_64::*;
-    const REGS: usize = LANES / 4;
-    assert!(r.len() >= w.len());
-    let full = w.len() / LANES * LANES;
-    let (mut num, mut den) = ([_mm256_setzero_pd(); REGS], [_mm256_setzero_pd(); REGS]);
-    for t0 in (0..full).step_by(LANES) {
-        for k in 0..REGS {
-            // SAFETY: t0 + 4k + 4 <= full <= w.len() <= r.len(); unaligned.
-            unsafe {
-                let a = _mm256_loadu_pd(w.as_ptr().add(t0 + 4 * k));
-                let b = _mm256_loadu_pd(r.as_ptr().add(t0 + 4 * k));
-                den[k] = _mm256_add_pd(den[k], a);
-                num[k] = _mm256_add_pd(num[k], _mm256_mul_pd(a, b));
-            }
-        }
-    }
-    let (mut nl, mut dl) = ([0.0; LANES], [0.0; LANES]);
-    for k in 0..REGS {
-        // SAFETY: lanes 4k..4k + 4 of arrays of LANES; unaligned stores.
-        unsafe {
-            _mm256_storeu_pd(nl.as_mut_ptr().add(4 * k), num[k]);
-            _mm256_storeu_pd(dl.as_mut_ptr().add(4 * k), den[k]);
-        }
-    }
-    combine_lanes(nl, dl, w, r)
 }
 
 /// The lanes of [`weighted_sums`] combined pairwise, then the tail (the

@@ -569,8 +569,7 @@ impl SwarmSolver {
 
     /// Every particle's factor draws for one step or sweep, particle after
     /// particle, into the scratch's buffers (taken out; the caller gives
-    /// them back). Inlined, so that it is compiled with the caller's target
-    /// features (`step_wide`).
+    /// them back). Inlined into the step, where its loops meet the draws.
     #[inline(always)]
     pub(super) fn draw_every_factor<D: Draws>(
         &self,
