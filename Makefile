@@ -22,18 +22,14 @@ reproduce: deps
 # tests, the Python extension and the Slurm binary share the dependencies'
 # builds); each step's wall time goes to target/step-times.txt.
 T := bash scripts/timed.sh
-# The optimiser floor's own tests (no ODE): the library's unit tests and
-# tests/optim_*.rs.
-OPTIM_TESTS := $(patsubst tests/%.rs,--test %,$(wildcard tests/optim_*.rs))
 test: deps
 	@rm -f target/step-times.txt
 	$(T) fmt cargo fmt --all -- --check
 	$(T) clippy cargo clippy --workspace --all-targets -- -D warnings
-	$(T) clippy-optimiser cargo clippy --no-default-features --all-targets -- -D warnings
-	$(T) clippy-python-optimiser cargo clippy -p nepso-python --no-default-features -- -D warnings
+	$(T) clippy-optimiser cargo clippy -p nepso -p nepso-python --no-default-features --all-targets -- -D warnings
 	$(T) doc env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 	$(T) tests cargo test --workspace --profile ci
-	$(T) tests-optimiser cargo test --profile ci --no-default-features --lib $(OPTIM_TESTS)
+	$(T) tests-optimiser cargo test --profile ci --no-default-features --lib --test all
 	$(T) pytest env NEPSO_BIN=target/ci/nepso MATURIN_PROFILE="--profile ci" $(MAKE) --no-print-directory pytest
 	$(T) slurm env NEPSO_BIN=target/ci/nepso bash scripts/slurm-smoke.sh
 	@echo "step times (s):" && cat target/step-times.txt

@@ -4,7 +4,7 @@
 //! of 5/100 s each (real time), under 3 MB, whose first and last frames
 //! differ.
 //!
-//! `NEPSO_GIF_FRAMES=DIR cargo test --test biped_animate` also writes the
+//! `NEPSO_GIF_FRAMES=DIR cargo test --test all biped_animate` also writes the
 //! first, middle and last frame of each GIF as PNG into DIR, to look at.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 

@@ -13,7 +13,7 @@
 //! change there (src/biped/, src/cpg/, src/ode/) needs a re-bless too.
 //!
 //! ```text
-//! NEPSO_BLESS=1 cargo test --test experiment_golden
+//! NEPSO_BLESS=1 cargo test --test all experiment_golden
 //! git diff tests/golden/
 //! ```
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
@@ -62,7 +62,7 @@ fn check(stem: &str, files: &[&str]) {
             continue;
         }
         let want = std::fs::read_to_string(golden(&name)).unwrap_or_else(|e| {
-            panic!("{name}: {e}; create it with NEPSO_BLESS=1 cargo test --test experiment_golden")
+            panic!("{name}: {e}; create it with NEPSO_BLESS=1 cargo test --test all experiment_golden")
         });
         assert_eq!(a, want, "{produced} differs from tests/golden/{name}");
     }
