@@ -9,6 +9,8 @@
 //! experiments floor are compiled only with their feature (an inner
 //! `#![cfg(feature = ...)]` at the top of the file).
 
+mod support;
+
 mod biped_animate;
 mod biped_batch;
 mod biped_cli;

@@ -9,9 +9,7 @@ use nepso::cli::evaluate::{read_params, to_vector};
 use nepso::cpg::ParamSpace;
 use std::path::Path;
 
-#[path = "support/csrc.rs"]
-mod csrc;
-use csrc::nepso_ref_biped;
+use crate::support::csrc::nepso_ref_biped;
 
 fn walker(t_pre: f64, stepper: Stepper) -> (BipedConfig, Vec<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gaits/walker-es-seed3.toml");

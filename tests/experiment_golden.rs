@@ -62,7 +62,9 @@ fn check(stem: &str, files: &[&str]) {
             continue;
         }
         let want = std::fs::read_to_string(golden(&name)).unwrap_or_else(|e| {
-            panic!("{name}: {e}; create it with NEPSO_BLESS=1 cargo test --test all experiment_golden")
+            panic!(
+                "{name}: {e}; create it with NEPSO_BLESS=1 cargo test --test all experiment_golden"
+            )
         });
         assert_eq!(a, want, "{produced} differs from tests/golden/{name}");
     }

@@ -19,9 +19,7 @@ use std::path::Path;
 /// below ignore them; the scenario must still parse).
 const METHOD_FIELDS: &str = "algorithm = \"random\"\nswarm = 4\ngenerations = 6\n";
 
-#[path = "support/sphere.rs"]
-mod sphere;
-use sphere::Sphere;
+use crate::support::sphere::Sphere;
 
 /// Uniform random search, 4 positions a generation. It draws from the rng in
 /// both `ask` and `tell`, so a resume that lost the stream would show.

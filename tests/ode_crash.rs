@@ -2,8 +2,7 @@
 //! only the child; the caller gets `SandboxError::Crashed` naming it.
 #![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
-#[path = "support/ode_abort.rs"]
-mod ode_abort;
+use crate::support::ode_abort;
 
 use nepso::ode::{Mass, World};
 use nepso::sandbox::{isolated, run_in_process, SandboxError};

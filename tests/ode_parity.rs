@@ -3,9 +3,9 @@
 //! same order), and the final body states must be bit-identical.
 #![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
-#[path = "support/scenes.rs"]
-mod scenes;
-use scenes::{box_on_plane, hinge_chain, legs11, SceneResult, Stepper, CHAIN_LINKS, LEGS11_BODIES};
+use crate::support::scenes::{
+    box_on_plane, hinge_chain, legs11, SceneResult, Stepper, CHAIN_LINKS, LEGS11_BODIES,
+};
 
 extern "C" {
     fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;

@@ -2,8 +2,7 @@
 //! from far fewer child processes.
 #![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
-#[path = "support/ode_abort.rs"]
-mod ode_abort;
+use crate::support::ode_abort;
 
 use nepso::sandbox::{isolated, isolated_batch, SandboxError, Workers};
 

@@ -2,9 +2,7 @@
 //! single-threaded runs; which stepper settings are deterministic.
 #![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 
-#[path = "support/scenes.rs"]
-mod scenes;
-use scenes::{box_on_plane, hinge_chain, SceneResult, Stepper};
+use crate::support::scenes::{box_on_plane, hinge_chain, SceneResult, Stepper};
 use std::sync::Mutex;
 
 /// Tests that set ODE's global RNG seed must not interleave.

@@ -82,9 +82,7 @@ fn asynchronous_update_by_hand() {
     }
 }
 
-#[path = "support/sphere.rs"]
-mod sphere;
-use sphere::Sphere;
+use crate::support::sphere::Sphere;
 
 /// Under `asynchronous` an ask returns one position, a generation is N
 /// ask/tell pairs, and the budget is the same number of evaluations.

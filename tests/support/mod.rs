@@ -1,0 +1,11 @@
+//! Fixtures the integration tests share (`crate::support::...`); the
+//! benches include single files of them with `#[path]`.
+
+#[cfg(feature = "biped")]
+pub mod csrc;
+#[cfg(feature = "biped")]
+pub mod ode_abort;
+#[cfg(feature = "biped")]
+pub mod scenes;
+#[cfg(feature = "cli")]
+pub mod sphere;
