@@ -131,7 +131,8 @@ where
     if !lo.is_finite() {
         (lo, hi) = (0.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.06).max(1e-9);
+    // A flat series (a fraction that stays 0) still gets a readable axis.
+    let pad = ((hi - lo) * 0.06).max(0.05 * hi.abs().max(lo.abs()).max(1.0));
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 16))
         .margin(10)
