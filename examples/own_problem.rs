@@ -24,7 +24,7 @@ impl Problem for ShiftedSphere {
     }
 }
 
-fn main() -> anyhow::Result<()> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let problem = ShiftedSphere {
         bounds: Bounds::uniform(5, -10.0, 10.0)?,
     };

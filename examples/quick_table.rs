@@ -11,7 +11,7 @@ use nepso::optim::config::Algorithm;
 use nepso::optim::{build_solver, run_to_end, InterpretationSpec, MethodConfig, Profile};
 use nepso::seed::run_rng;
 
-fn main() -> anyhow::Result<()> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let runs: u64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(10);
     let toml_text: String = args.map(|a| format!("{a}\n")).collect();
