@@ -161,8 +161,13 @@ fn main() {
     }
     println!("worst median ratio Rust/C: {worst:.4} (target <= 1.02)");
 
-    // Building and tearing down each scene (0 steps), included above once
-    // per batch.
+    build_and_teardown();
+    sandbox_overhead();
+}
+
+/// Building and tearing down each scene (0 steps), included above once per
+/// batch.
+fn build_and_teardown() {
     for (name, scene) in [
         ("box_on_plane", Scene::Box),
         ("hinge_chain", Scene::Chain),
@@ -179,8 +184,11 @@ fn main() {
             median(&mut cs)
         );
     }
+}
 
-    // Sandbox overhead: a trivial closure through fork vs in the process.
+/// Sandbox overhead: a trivial closure through fork vs in the process, and
+/// on episode-sized jobs.
+fn sandbox_overhead() {
     let calls = 200;
     let mut forked = Vec::new();
     for _ in 0..calls {

@@ -80,12 +80,9 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-fn main() {
-    let mut args = std::env::args().skip(1).filter(|a| !a.starts_with('-'));
-    let rounds: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
-    let batch: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(20);
-    let problem = by_name("griewank-paper", 10).expect("griewank-paper exists");
-
+/// The methods the benchmark times: Table 5's seven, then NEPSO with e_best
+/// per particle and NEPSO with the asynchronous update.
+fn bench_methods() -> Vec<(String, Box<dyn Solver>)> {
     let default = SwarmOptions::default();
     let per_particle = SwarmOptions {
         e_best: EBest::PerParticle,
@@ -112,6 +109,17 @@ fn main() {
         "NEPSO (asynchronous)".into(),
         build_solver(&nepso, &asynchronous).expect("valid"),
     ));
+
+    methods
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1).filter(|a| !a.starts_with('-'));
+    let rounds: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
+    let batch: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(20);
+    let problem = by_name("griewank-paper", 10).expect("griewank-paper exists");
+
+    let methods = bench_methods();
 
     // The positions every run asks for, recorded once outside the timing:
     // replaying their evaluations times f() alone, with no clock inside a
@@ -164,6 +172,30 @@ fn main() {
     }
     black_box(sink);
 
+    report(
+        &methods,
+        &mut whole,
+        &mut replay,
+        &mut total,
+        &mut own,
+        rounds,
+        batch,
+    );
+    copy_gains(problem.as_ref(), rounds, batch);
+    #[cfg(feature = "cli")]
+    sweep_throughput();
+}
+
+/// The table of medians and the ratios of issue 16.
+fn report(
+    methods: &[(String, Box<dyn Solver>)],
+    whole: &mut [Vec<f64>],
+    replay: &mut [Vec<f64>],
+    total: &mut [Vec<f64>],
+    own: &mut [Vec<f64>],
+    rounds: usize,
+    batch: u64,
+) {
     println!(
         "Griewank-10D (eq. 25), 30 particles x 50 generations; thread CPU time, median of {rounds} rounds x {batch} runs"
     );
@@ -211,9 +243,6 @@ fn main() {
         "  NEPSO asynchronous / synchronous per run:     {:.2}  (target <= 1.2)",
         asynchronous.0 / nep.0
     );
-    copy_gains(problem.as_ref(), rounds, batch);
-    #[cfg(feature = "cli")]
-    sweep_throughput();
 }
 
 /// What each hand-written vector copy (`nepso::simd`) gains: the run of the

@@ -87,19 +87,7 @@ fn main() -> anyhow::Result<()> {
         // A quiet standing vector (small amplitudes, no offsets, the middle
         // of the tau1 range): eq. 28 with fitness ~C_add, a foothold from
         // which the strategy climbs on eq. 28 instead of on falls.
-        let space = prob.space();
-        bx = space
-            .specs()
-            .iter()
-            .map(|s| match s.name {
-                "center_tau1" => 0.5 * (s.lower + s.upper),
-                n if n.ends_with("_c") => s.lower + 0.05 * (s.upper - s.lower),
-                n if n.starts_with("gamma") => 0.25,
-                "knee_offset" => -0.1,
-                "center_u01" => 0.5,
-                _ => 0.0,
-            })
-            .collect();
+        bx = stand_vector(&prob);
         let e = prob.evaluate(&bx);
         bv = e.value;
         btag = e.tag;
@@ -109,7 +97,47 @@ fn main() -> anyhow::Result<()> {
         "random {n_random}: best {bv} {btag:?}, {n28} reached eq28, {:?}",
         t0.elapsed()
     );
-    let mut sigma: f64 = arg(&args, "--sigma", 0.1);
+    let sigma: f64 = arg(&args, "--sigma", 0.1);
+    let (bx, bv, btag) = climb(&prob, (bx, bv, btag), (gens, lambda, sigma), &mut rng, t0);
+    write_params(&out, &cfg, &prob, &bx, bv, btag)?;
+    eprintln!("wrote {out}");
+    Ok(())
+}
+
+/// A quiet standing vector (small amplitudes, no offsets, the middle of the
+/// tau1 range): eq. 28 with fitness ~C_add, a foothold from which the
+/// strategy climbs on eq. 28 instead of on falls.
+fn stand_vector(prob: &BipedProblem) -> Vec<f64> {
+    prob.space()
+        .specs()
+        .iter()
+        .map(|s| match s.name {
+            "center_tau1" => 0.5 * (s.lower + s.upper),
+            n if n.ends_with("_c") => s.lower + 0.05 * (s.upper - s.lower),
+            n if n.starts_with("gamma") => 0.25,
+            "knee_offset" => -0.1,
+            "center_u01" => 0.5,
+            _ => 0.0,
+        })
+        .collect()
+}
+
+/// The (1 + lambda) climb with a 1/5th-style step size: `gens` generations
+/// of `lambda` Gaussian candidates around the best, the step grown on an
+/// improvement and shrunk otherwise.
+fn climb(
+    prob: &BipedProblem,
+    start: (Vec<f64>, f64, Option<String>),
+    (gens, lambda, mut sigma): (usize, usize, f64),
+    rng: &mut rand_chacha::ChaCha8Rng,
+    t0: std::time::Instant,
+) -> (Vec<f64>, f64, Option<String>) {
+    let (mut bx, mut bv, mut btag) = start;
+    let (lo, hi) = (
+        prob.bounds().lower().to_vec(),
+        prob.bounds().upper().to_vec(),
+    );
+    let dim = lo.len();
     let normal = Normal::new(0.0, 1.0).unwrap();
     for g in 0..gens {
         let cands: Vec<Vec<f64>> = (0..lambda)
@@ -117,7 +145,7 @@ fn main() -> anyhow::Result<()> {
                 (0..dim)
                     .map(|i| {
                         let w = hi[i] - lo[i];
-                        (bx[i] + sigma * w * normal.sample(&mut rng)).clamp(lo[i], hi[i])
+                        (bx[i] + sigma * w * normal.sample(rng)).clamp(lo[i], hi[i])
                     })
                     .collect()
             })
@@ -146,8 +174,20 @@ fn main() -> anyhow::Result<()> {
             t0.elapsed()
         );
     }
+    (bx, bv, btag)
+}
+
+/// Write the best vector as a parameter file (`scenarios/gaits/*.toml`).
+fn write_params(
+    out: &str,
+    cfg: &BipedConfig,
+    prob: &BipedProblem,
+    bx: &[f64],
+    bv: f64,
+    btag: Option<String>,
+) -> anyhow::Result<()> {
     let names = prob.parameter_names();
-    let mut f = std::fs::File::create(&out)?;
+    let mut f = std::fs::File::create(out)?;
     let cmd: Vec<String> = std::env::args().skip(1).collect();
     writeln!(
         f,
@@ -158,14 +198,11 @@ fn main() -> anyhow::Result<()> {
     writeln!(
         f,
         "[biped]\n{}",
-        toml::to_string(&cfg)?
-            .trim_end()
-            .replace("\n[", "\n[biped.")
+        toml::to_string(cfg)?.trim_end().replace("\n[", "\n[biped.")
     )?;
     writeln!(f, "\n[params]")?;
-    for (n, v) in names.iter().zip(&bx) {
+    for (n, v) in names.iter().zip(bx) {
         writeln!(f, "{n} = {v:?}")?;
     }
-    eprintln!("wrote {out}");
     Ok(())
 }
