@@ -19,16 +19,18 @@ reproduce: deps
 # without a warning, every test of the workspace, the optimiser floor alone
 # (no ODE), the Python package's tests, and a real one-node Slurm run of the
 # documented job array. One profile for all of it (`ci`, Cargo.toml: the
-# tests, the Python extension and the Slurm binary share the dependencies'
-# builds); each step's wall time goes to target/step-times.txt.
+# lints, the tests, the Python extension and the Slurm binary share the
+# dependencies' builds, the proc macros among them; each feature set's lint
+# runs right before its tests); each step's wall time goes to
+# target/step-times.txt.
 T := bash scripts/timed.sh
 test: deps
 	@rm -f target/step-times.txt
 	$(T) fmt cargo fmt --all -- --check
-	$(T) clippy cargo clippy --workspace --all-targets -- -D warnings
-	$(T) clippy-optimiser cargo clippy -p nepso -p nepso-python --no-default-features --all-targets -- -D warnings
-	$(T) doc env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
+	$(T) clippy cargo clippy --profile ci --workspace --all-targets -- -D warnings
+	$(T) doc env RUSTDOCFLAGS="-D warnings" cargo doc --profile ci --no-deps --workspace --quiet
 	$(T) tests cargo test --profile ci -p nepso -p ode-sys
+	$(T) clippy-optimiser cargo clippy --profile ci -p nepso -p nepso-python --no-default-features --all-targets -- -D warnings
 	$(T) tests-optimiser cargo test --profile ci --no-default-features --lib --test all
 	$(T) pytest env NEPSO_BIN=target/ci/nepso MATURIN_PROFILE="--profile ci" $(MAKE) --no-print-directory pytest
 	$(T) slurm env NEPSO_BIN=target/ci/nepso bash scripts/slurm-smoke.sh
