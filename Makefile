@@ -30,7 +30,7 @@ test: deps
 	$(T) clippy cargo clippy --profile ci --workspace --all-targets -- -D warnings
 	$(T) doc env RUSTDOCFLAGS="-D warnings" cargo doc --profile ci --no-deps --workspace --quiet
 	$(T) tests cargo test --profile ci -p nepso -p ode-sys
-	$(T) clippy-optimiser cargo clippy --profile ci -p nepso -p nepso-python --no-default-features --all-targets -- -D warnings
+	$(T) clippy-optimiser cargo clippy --profile ci --no-default-features --all-targets -- -D warnings
 	$(T) tests-optimiser cargo test --profile ci --no-default-features --lib --test all
 	$(T) pytest env NEPSO_BIN=target/ci/nepso MATURIN_PROFILE="--profile ci" $(MAKE) --no-print-directory pytest
 	$(T) slurm env NEPSO_BIN=target/ci/nepso bash scripts/slurm-smoke.sh
