@@ -6,7 +6,7 @@
 #    configuration is scripts/slurm/slurm.conf.in, filled in with
 #    `hostname -s`, the CPU count and a scratch folder. Nothing outside the
 #    scratch folder is touched (own munge key and socket, own ports).
-# 3. Submits scripts/slurm/search.sbatch on the quick CPG search as 3 shards
+# 3. Submits scripts/slurm/search.sbatch on the quick CPG search (8 runs) as 3 shards
 #    and scripts/slurm/merge.sbatch after the array (afterok), SIGKILLs the
 #    processes of array task 1 once it has a checkpoint, then runs the
 #    doc's three recovery commands: requeue the task (it resumes: the
@@ -131,7 +131,12 @@ say "one-node cluster up: $(sinfo -h -o '%N %T %c CPUs')"
 # --- 3. the documented job array, a SIGKILL, a requeue, the merge job -------
 # The commands of docs/running.md ("Slurm job array"), with the quick search,
 # 3 shards, 1 CPU per task and the logs in the scratch folder.
-scenario=scenarios/quick/fig17-cpg-search.toml
+# The quick search with 8 runs instead of 2: a shard of the quick one takes
+# 0.4 s, too short for the kill below to land mid-shard every time (a CI run
+# lost that race); with 8 runs a shard holds 13 or 14 jobs, about 3 s.
+scenario=$scratch/fig17-cpg-search-8-runs.toml
+sed -e 's/^runs = 2$/runs = 8/' scenarios/quick/fig17-cpg-search.toml >"$scenario"
+grep -q '^runs = 8$' "$scenario" || { say "could not set runs = 8 in $scenario"; exit 1; }
 shards=$scratch/shards/fig17
 jobs=$(sbatch --parsable --array=0-2 --cpus-per-task=1 \
   --output="$scratch/log/%x-%A_%a.out" --open-mode=append \
@@ -164,7 +169,9 @@ done
 n_rec=$(count_cbor "$shards-1/runs")
 pids=$(scontrol listpids "$(job_field "$victim" JobId)" | awk '$3 == "0" { print $1 }')
 [ -n "$pids" ] || { say "no processes of $victim's step 0"; exit 1; }
-kill -KILL $pids
+# A sandbox child may have ended since the listing: not an error here; the
+# state check below says whether the kill landed.
+kill -KILL $pids 2>/dev/null || true
 say "SIGKILL to $victim (pids $(echo $pids)) with $n_ckpt checkpoint(s) and $n_rec finished job(s) on disk"
 for _ in $(seq 1 100); do
   st=$(job_field "$victim" JobState)
@@ -172,6 +179,7 @@ for _ in $(seq 1 100); do
   sleep 0.2
 done
 say "$victim is $st (exit $(job_field "$victim" ExitCode)) after the kill"
+[ "$st" != COMPLETED ] || { say "$victim finished before the SIGKILL landed: nothing to recover"; exit 1; }
 # docs/running.md: requeue it, start it now, re-arm the merge's dependency.
 scontrol requeue "$victim"
 scontrol update JobId="$victim" StartTime=now
