@@ -124,10 +124,12 @@ pub fn write_all(
     .context("drawing the convergence figure")?;
     if let Some(b) = biped {
         let best = best_per_method(exp, records, direction);
-        store::write_atomic(
-            &dir.join("best-params.csv"),
-            best_params_csv(&b.parameter_names(), &best).as_bytes(),
-        )?;
+        let text = best_params_csv(&b.parameter_names(), &best);
+        let path = dir.join("best-params.csv");
+        // A resume of a finished search keeps `nepso robustness`'s columns.
+        if !super::robust_columns::holds_robustness_of(&path, &text) {
+            store::write_atomic(&path, text.as_bytes())?;
+        }
         let gaits = dir.join("gaits");
         std::fs::create_dir_all(&gaits).with_context(|| format!("creating {}", gaits.display()))?;
         for rec in best.iter().flatten() {

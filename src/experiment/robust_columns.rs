@@ -115,3 +115,39 @@ pub fn add_robustness_columns(dir: &Path, n: usize, rel: f64) -> Result<String> 
     store::write_atomic(&path, out.as_bytes())?;
     Ok(out)
 }
+
+/// Whether the `best-params.csv` at `path` holds robustness columns over
+/// exactly the rows of `fresh` (a `best-params.csv` without them). A resumed
+/// `nepso run` then keeps the file: the columns are a function of those
+/// rows and the scenario seed, and rewriting it would lose them.
+pub fn holds_robustness_of(path: &Path, fresh: &str) -> bool {
+    let Ok(old) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    let (Some(old), Some(fresh)) = (base_cells(&old), base_cells(fresh)) else {
+        return false;
+    };
+    old.1 && old.0 == fresh.0
+}
+
+/// The cells of a CSV without its `robust_*` columns, and whether it had any.
+fn base_cells(text: &str) -> Option<(Vec<Vec<String>>, bool)> {
+    let mut rd = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(text.as_bytes());
+    let rows: Vec<csv::StringRecord> = rd.records().collect::<Result<_, _>>().ok()?;
+    let header = rows.first()?;
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !header[i].starts_with("robust_"))
+        .collect();
+    let had = keep.len() < header.len();
+    let cells = rows
+        .iter()
+        .map(|r| {
+            keep.iter()
+                .map(|&i| r.get(i).unwrap_or("").to_string())
+                .collect()
+        })
+        .collect();
+    Some((cells, had))
+}
