@@ -165,3 +165,28 @@ joint_separation_limit = 0.01
         ]
     );
 }
+
+#[test]
+fn the_page_takes_run_folders_only() {
+    // A `nepso run` folder, a sweep's reading below it, and another tool's
+    // summary (results/bbob/ has one with other columns): only the first.
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("table7");
+    write_folder(&run, SUMMARY, Some(SCENARIO));
+    write_folder(
+        &tmp.path().join("sweep/readings/base"),
+        SUMMARY,
+        Some(SCENARIO),
+    );
+    let bbob = tmp.path().join("bbob");
+    std::fs::create_dir_all(&bbob).unwrap();
+    std::fs::write(
+        bbob.join("summary.csv"),
+        "method,profile,dimension\nNEPSO,paper-fit,2\n",
+    )
+    .unwrap();
+    assert_eq!(
+        nepso::report::page::find_folders(tmp.path()).unwrap(),
+        vec![run]
+    );
+}

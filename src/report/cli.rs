@@ -81,7 +81,7 @@ pub fn write_page(results: &std::path::Path) -> Result<PathBuf> {
     let folders = super::page::find_folders(results)?;
     let text = super::page::page(
         "The committed results",
-        "Every results folder of the project with a `summary.csv`, written by `nepso report --page`: \
+        "Every output folder of `nepso run` or `nepso merge` in the project, written by `nepso report --page`: \
          its budget against the paper's, its table, its convergence figure and its best gaits. \
          The studies behind the verdicts are in docs/study-numerical.md and docs/study-cpg.md.",
         &folders,

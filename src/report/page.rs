@@ -215,8 +215,10 @@ pub fn page(
     Ok(s)
 }
 
-/// The results folders under `root` with a `summary.csv`, sorted, except
-/// the per-reading folders of sweeps (below a `readings/` folder).
+/// The results folders under `root` that `nepso run` or `nepso merge`
+/// wrote (a `summary.csv` beside its `scenario.toml`: other tools' summaries,
+/// such as the BBOB one, have other columns), sorted, except the
+/// per-reading folders of sweeps (below a `readings/` folder).
 pub fn find_folders(root: &Path) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     let mut stack = vec![root.to_path_buf()];
@@ -224,7 +226,7 @@ pub fn find_folders(root: &Path) -> Result<Vec<PathBuf>> {
         if d.file_name().is_some_and(|n| n == "readings") {
             continue;
         }
-        if d.join("summary.csv").is_file() {
+        if d.join("summary.csv").is_file() && d.join("scenario.toml").is_file() {
             out.push(d.clone());
         }
         for e in std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
