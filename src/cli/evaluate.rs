@@ -308,7 +308,7 @@ fn pictures(
     render::render_gait(traj, &problem.config().model, p, &title)?;
     println!("picture      {}.svg / .png", p.display());
     if args.animate {
-        let gif = p.with_extension("gif");
+        let gif = crate::plot::with_suffix(p, "gif");
         let a = animate::animate_gait(traj, problem.config(), &gif, &title)?;
         println!("animation    {} ({} frames)", gif.display(), a.frames);
     }

@@ -93,7 +93,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
             println!("wrote {}.svg and {}.png", base.display(), base.display());
         }
         if args.animate {
-            let gif = base.with_extension("gif");
+            let gif = crate::plot::with_suffix(&base, "gif");
             let a = animate::animate_gait(&traj, &cfg, &gif, &title)?;
             println!(
                 "wrote {} ({} frames, {:.0} kB)",

@@ -67,8 +67,7 @@ pub fn bands(stem: &Path, title: &str, panels: &[Panel], columns: usize) -> Resu
     } else {
         (560 * columns as u32, 40 + 400 * rows as u32)
     };
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
+    let (svg, png) = super::figure_files(stem);
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
         draw(&root, title, panels, (rows, columns))?;

@@ -17,8 +17,7 @@ pub fn render_gait(
     title: &str,
 ) -> anyhow::Result<()> {
     anyhow::ensure!(!traj.rows.is_empty(), "the trajectory is empty");
-    let svg = base.with_extension("svg");
-    let png = base.with_extension("png");
+    let (svg, png) = super::figure_files(base);
     {
         let root = SVGBackend::new(&svg, (1400, 900)).into_drawing_area();
         draw(&root, traj, model, title)?;

@@ -13,7 +13,7 @@ pub use rates::{eq28_rates, RateGroup};
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// One method's line: its label and `(generation, mean best)` points.
 pub type Series = (String, Vec<(f64, f64)>);
@@ -38,6 +38,22 @@ pub fn wants_log(series: &[Series]) -> bool {
     lo.is_finite() && hi / lo > 100.0
 }
 
+/// `<stem>.svg` and `<stem>.png`: the suffixes appended to the whole file
+/// name, never replacing a part of it after a dot (`Path::with_extension`
+/// turned the figures of readings `...-fixed0.1-...` and `...-fixed0.2-...`
+/// into one `...-fixed0.png`).
+pub fn figure_files(stem: &Path) -> (PathBuf, PathBuf) {
+    (with_suffix(stem, "svg"), with_suffix(stem, "png"))
+}
+
+/// `<stem>.<ext>`, the suffix appended to the whole file name.
+pub fn with_suffix(stem: &Path, ext: &str) -> PathBuf {
+    let mut s = stem.as_os_str().to_owned();
+    s.push(".");
+    s.push(ext);
+    PathBuf::from(s)
+}
+
 /// Write `<stem>.svg` and `<stem>.png`. The legend goes where it covers the
 /// fewest points of the curves ([`legend_position`]); `rising`
 /// (maximisation) prefers the lower right on a tie, else the upper right.
@@ -48,8 +64,7 @@ pub fn convergence(
     series: &[Series],
     rising: bool,
 ) -> Result<()> {
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
+    let (svg, png) = figure_files(stem);
     {
         let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
         draw(&root, title, y_label, series, rising)?;
@@ -313,6 +328,17 @@ pub(crate) fn tick_label(y: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn figure_files_keep_every_dot_of_the_stem() {
+        let (svg, png) = figure_files(Path::new("out/around_entries-fixed0.1-per_swarm"));
+        assert_eq!(svg, Path::new("out/around_entries-fixed0.1-per_swarm.svg"));
+        assert_eq!(png, Path::new("out/around_entries-fixed0.1-per_swarm.png"));
+        assert_eq!(
+            figure_files(Path::new("convergence")).0,
+            Path::new("convergence.svg")
+        );
+    }
 
     #[test]
     fn tick_labels_are_short() {

@@ -29,8 +29,7 @@ const WIDTH: u32 = 980;
 /// one horizontal bar per method (the colours follow the method's order,
 /// as in the convergence figures), whiskers for the Wilson interval.
 pub fn eq28_rates(stem: &Path, title: &str, groups: &[RateGroup]) -> Result<()> {
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
+    let (svg, png) = super::figure_files(stem);
     let size = figure_size(groups);
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
