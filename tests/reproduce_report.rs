@@ -158,6 +158,7 @@ fn copy_committed(dir: &Path) {
     for f in [
         "study/confirmation/readings.csv",
         "cpg-study/confirmation.csv",
+        "cpg-study/nepso-readings.csv",
         "paper-fit/table8-griewank/summary.csv",
         "paper-fit/table8-griewank/scenario.toml",
     ] {
@@ -227,4 +228,39 @@ fn the_verdicts_follow_the_committed_csvs() {
     std::fs::write(&summary, doubled + "\n").unwrap();
     let r1 = ratio(&nepso(&["report", "--verdicts", dir], tmp.path()));
     assert!((r1 / r0 - 100.0).abs() < 0.1 * 100.0, "{r0} -> {r1}");
+}
+
+#[test]
+fn the_walk_verdict_names_the_screens_leader_from_its_csv() {
+    let tmp = tempfile::tempdir().unwrap();
+    copy_committed(tmp.path());
+    let dir = tmp.path().to_str().unwrap();
+    let path = tmp.path().join("cpg-study/nepso-readings.csv");
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let leader = csv
+        .lines()
+        .find(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            c[col("rank")] == "1" && c[col("method")] == "NEPSO"
+        })
+        .unwrap()
+        .to_string();
+    let cells: Vec<&str> = leader.split(',').collect();
+    let (reading, walks) = (cells[col("reading")], cells[col("walk_runs")]);
+    let before = nepso(&["report", "--verdicts", dir], tmp.path());
+    let says = |walks: &str| format!("the leader `{reading}` walks in {walks} of ");
+    assert!(before.contains(&says(walks)), "{before}");
+    assert!(before.contains("not yet confirmed"), "{before}");
+    // Its walk count changed in the copy: the line follows.
+    let mut changed: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
+    changed[col("walk_runs")] = "17".into();
+    std::fs::write(&path, csv.replace(&leader, &changed.join(","))).unwrap();
+    let after = nepso(&["report", "--verdicts", dir], tmp.path());
+    assert!(after.contains(&says("17")), "{after}");
+    // Without the screen, the verdict is the robot's NEPSO's alone.
+    std::fs::remove_file(&path).unwrap();
+    let without = nepso(&["report", "--verdicts", dir], tmp.path());
+    assert!(!without.contains("screen of NEPSO"), "{without}");
 }

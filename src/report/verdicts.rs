@@ -240,23 +240,57 @@ fn walk(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
         .zip(t.num(n, "best_s_max"))
         .map(|(x, s)| x + s);
     let walks = dist.is_some_and(|d| d >= WALK_METRES);
+    let mut measured = format!(
+        "`{}`: NEPSO's median {:.2}, best {:.2}, its best gait's torso_x + S_max {}",
+        t.text(n, "reading"),
+        t.num(n, "median_final").unwrap_or(f64::NAN),
+        t.num(n, "max_final").unwrap_or(f64::NAN),
+        dist.map_or("–".into(), |d| format!("{d:.2} m"))
+    );
+    let screen = screen_leader(results)?;
+    if let Some(s) = &screen {
+        measured.push_str(&format!("; {s}"));
+    }
     out.push(Verdict {
         claim: CLAIM.into(),
         source: BLOCK_B.into(),
-        measured: format!(
-            "`{}`: NEPSO's median {:.2}, best {:.2}, its best gait's torso_x + S_max {}",
-            t.text(n, "reading"),
-            t.num(n, "median_final").unwrap_or(f64::NAN),
-            t.num(n, "max_final").unwrap_or(f64::NAN),
-            dist.map_or("–".into(), |d| format!("{d:.2} m"))
-        ),
-        verdict: if walks {
-            "NEPSO's best gait walks".into()
-        } else {
-            format!("not reproduced: NEPSO's gaits stand (a walk needs ≥ {WALK_METRES} m)")
+        measured,
+        verdict: match (walks, screen.is_some()) {
+            (true, _) => "NEPSO's best gait walks".into(),
+            (false, false) => {
+                format!("not reproduced: NEPSO's gaits stand (a walk needs ≥ {WALK_METRES} m)")
+            }
+            (false, true) => format!(
+                "not reproduced by the robot's NEPSO: its gaits stand (a walk needs ≥ \
+                 {WALK_METRES} m); NEPSO's own readings are screened, not yet confirmed"
+            ),
         },
     });
     Ok(())
+}
+
+/// The leader of the screen of NEPSO's readings (issue 24), while its
+/// confirmation is not committed: "screen (block A): `reading` walks in
+/// a of n seeds, Tables 6–9 fit f".
+fn screen_leader(results: &Path) -> Result<Option<String>> {
+    const SCREEN: &str = "cpg-study/nepso-readings.csv";
+    if !results.join(SCREEN).exists() {
+        return Ok(None);
+    }
+    let t = CsvTable::load(&results.join(SCREEN))?;
+    let rows = t.rows_where("rank", "1")?;
+    let Some(n) = rows.iter().find(|r| t.text(r, "method") == "NEPSO") else {
+        return Ok(None);
+    };
+    Ok(Some(format!(
+        "screen of NEPSO's readings ({SCREEN}, block A): the leader `{}` walks in {} of {} seeds, \
+         Tables 6–9 fit {}",
+        t.text(n, "reading"),
+        t.text(n, "walk_runs"),
+        t.text(n, "seeds"),
+        t.num(n, "table69_fit")
+            .map_or("–".into(), |f| format!("{f:.3}"))
+    )))
 }
 
 /// The time claim (Table 8: NEPSO 3.5 times canonical PSO), from the
