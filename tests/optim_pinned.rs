@@ -89,31 +89,9 @@ fn small(alg: Algorithm, profile: Profile) -> MethodConfig {
     m
 }
 
-fn cases() -> Vec<Case> {
-    let mut out = Vec::new();
-    let mut add = |label: String, method: MethodConfig, options: SwarmOptions, dir| {
-        out.push(Case {
-            label,
-            method,
-            options,
-            direction: dir,
-        })
-    };
-    // Every algorithm under both profiles, both directions.
-    for profile in Profile::ALL {
-        for alg in Algorithm::ALL {
-            for dir in [Direction::Minimize, Direction::Maximize] {
-                add(
-                    format!("{profile} {alg:?} {dir:?}"),
-                    small(alg, profile),
-                    profile.options(),
-                    dir,
-                );
-            }
-        }
-    }
-    // NEPSO's options, one at a time, on both profiles.
-    let nepso_variants: Vec<Variant> = vec![
+/// NEPSO's options, one at a time (on both profiles).
+fn nepso_variants() -> Vec<Variant> {
+    vec![
         ("e_best per particle", |o| o.e_best = EBest::PerParticle),
         ("sampling around_entries", |o| {
             o.sampling = Sampling::AroundEntries
@@ -147,9 +125,12 @@ fn cases() -> Vec<Case> {
             o.e_best = EBest::PerParticle;
             o.sampling = Sampling::AroundEntries;
         }),
-    ];
-    // The core's options on every swarm rule.
-    let core_variants: Vec<Variant> = vec![
+    ]
+}
+
+/// The core's options (on every swarm rule).
+fn core_variants() -> Vec<Variant> {
+    vec![
         ("bounds clip", |o| o.bounds = BoundHandling::Clip),
         ("bounds clip_zero_velocity", |o| {
             o.bounds = BoundHandling::ClipZeroVelocity
@@ -173,7 +154,33 @@ fn cases() -> Vec<Case> {
         }),
         ("asynchronous", |o| o.update = UpdateOrder::Asynchronous),
         ("synchronous", |o| o.update = UpdateOrder::Synchronous),
-    ];
+    ]
+}
+
+fn cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    let mut add = |label: String, method: MethodConfig, options: SwarmOptions, dir| {
+        out.push(Case {
+            label,
+            method,
+            options,
+            direction: dir,
+        })
+    };
+    // Every algorithm under both profiles, both directions.
+    for profile in Profile::ALL {
+        for alg in Algorithm::ALL {
+            for dir in [Direction::Minimize, Direction::Maximize] {
+                add(
+                    format!("{profile} {alg:?} {dir:?}"),
+                    small(alg, profile),
+                    profile.options(),
+                    dir,
+                );
+            }
+        }
+    }
+    let (nepso_variants, core_variants) = (nepso_variants(), core_variants());
     for profile in Profile::ALL {
         for (name, f) in &nepso_variants {
             let mut o = profile.options();

@@ -128,25 +128,16 @@ fn screen(dir: &Path, threads: usize) -> (Sweep, Vec<table11::ReadingScore>, Str
     (sw, scores, csv)
 }
 
-#[test]
-fn tiny_screen_scores_agree_with_the_curves_and_threads() {
-    let a = tempfile::tempdir().unwrap();
-    let (sw, scores, csv) = screen(a.path(), 2);
-    assert_eq!(
-        csv.lines().next().unwrap(),
-        "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,\
-         max_final,first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,\
-         mannwhitney_p,mcnemar_p,shape,baselines_under_eq27,table11_fit,walk_runs,walk_shape,\
-         fisher_walk_p,table69_fit"
-    );
-    assert_eq!(csv.lines().count(), 1 + 2 * 5);
-    let out = a.path().join("out");
-    for (r, s) in sw.readings().unwrap().iter().zip(&scores) {
+/// Each reading's folder is `nepso run` of its scenario, and its eq. 28
+/// counts and shape come from the curves' last rows.
+fn assert_scores_follow_the_curves(tmp: &Path, sw: &Sweep, scores: &[table11::ReadingScore]) {
+    let out = tmp.join("out");
+    for (r, s) in sw.readings().unwrap().iter().zip(scores) {
         assert_eq!(s.seeds(), 2);
         assert_eq!(s.profile, "literal");
         // The folder is `nepso run` of the reading's scenario.
         let dir = nepso::experiment::sweep::folders::reading_dir(&out, &r.name);
-        let direct = a.path().join(format!("direct-{}", r.name));
+        let direct = tmp.join(format!("direct-{}", r.name));
         let exp = nepso::experiment::Experiment::build(sw.instantiate(r, 0).unwrap()).unwrap();
         experiment::run(
             &exp,
@@ -194,22 +185,13 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
         assert_eq!(s.shape(), nepso - other);
         assert!(s.table11_fit().is_finite());
     }
-    // The tiny screen has both branches, so the counts are exercised.
-    let eq28: usize = scores[0].methods.iter().map(|m| m.eq28_runs()).sum();
-    assert!(eq28 > 0 && eq28 < 10, "{eq28}");
-    // Under eq28_min_forward = 0.1 a stander is eq. 27: no more eq. 28 runs
-    // than in the base reading, method by method (same seeds).
-    for (b, f) in scores[0].methods.iter().zip(&scores[1].methods) {
-        assert!(f.eq28_runs() <= b.eq28_runs(), "{}", b.method);
-    }
-    // One thread gives the same table.
-    let b = tempfile::tempdir().unwrap();
-    let (_, _, csv1) = screen(b.path(), 1);
-    assert_eq!(csv, csv1);
-    // Running again finds everything finished and changes nothing.
-    let readings = folder_readings(&sw, &out, None).unwrap();
-    let again = run_folders(&readings, &FolderOptions::default()).unwrap();
-    assert_eq!((again.finished, again.total), (4, 4));
+}
+
+/// A third seed of the same block for one reading keeps its first two runs
+/// (re-stamped) and equals a 3-run screen of that reading; a folder never
+/// shrinks when the screen is loaded again at its own 2 runs.
+fn assert_a_third_seed_grows_a_reading(a: &Path, b: &Path, sw: &Sweep) {
+    let out = a.join("out");
     // A third seed of the same block for one reading keeps its first two
     // runs (re-stamped) and equals a 3-run screen of that reading.
     let grow = |dir: &Path| {
@@ -220,7 +202,7 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
         let o = run_folders(&readings, &FolderOptions::default()).unwrap();
         (o, readings)
     };
-    let (o, readings) = grow(a.path());
+    let (o, readings) = grow(a);
     assert_eq!((o.finished, o.total), (3, 3));
     let grown = std::fs::read_to_string(readings[0].dir.join("curves.csv")).unwrap();
     let fresh = tempfile::tempdir().unwrap();
@@ -232,7 +214,7 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
         std::fs::read_to_string(readings[0].dir.join("curves.csv")).unwrap()
     );
     assert!(grown.starts_with(
-        &std::fs::read_to_string(b.path().join("out/readings/base/curves.csv"))
+        &std::fs::read_to_string(b.join("out/readings/base/curves.csv"))
             .unwrap()
             .lines()
             .take(3)
@@ -253,6 +235,39 @@ fn tiny_screen_scores_agree_with_the_curves_and_threads() {
     );
     let other = readings.iter().find(|r| r.spec.name != "base").unwrap();
     assert_eq!(other.exp.scenario().experiment.runs, 2);
+}
+
+#[test]
+fn tiny_screen_scores_agree_with_the_curves_and_threads() {
+    let a = tempfile::tempdir().unwrap();
+    let (sw, scores, csv) = screen(a.path(), 2);
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "rank,reading,fields,profile,method,seeds,eq28_runs,median_final,mean_final,min_final,\
+         max_final,first_eq28_generation_median,best_torso_x,best_s_max,paper_value,fisher_p,\
+         mannwhitney_p,mcnemar_p,shape,baselines_under_eq27,table11_fit,walk_runs,walk_shape,\
+         fisher_walk_p,table69_fit"
+    );
+    assert_eq!(csv.lines().count(), 1 + 2 * 5);
+    let out = a.path().join("out");
+    assert_scores_follow_the_curves(a.path(), &sw, &scores);
+    // The tiny screen has both branches, so the counts are exercised.
+    let eq28: usize = scores[0].methods.iter().map(|m| m.eq28_runs()).sum();
+    assert!(eq28 > 0 && eq28 < 10, "{eq28}");
+    // Under eq28_min_forward = 0.1 a stander is eq. 27: no more eq. 28 runs
+    // than in the base reading, method by method (same seeds).
+    for (b, f) in scores[0].methods.iter().zip(&scores[1].methods) {
+        assert!(f.eq28_runs() <= b.eq28_runs(), "{}", b.method);
+    }
+    // One thread gives the same table.
+    let b = tempfile::tempdir().unwrap();
+    let (_, _, csv1) = screen(b.path(), 1);
+    assert_eq!(csv, csv1);
+    // Running again finds everything finished and changes nothing.
+    let readings = folder_readings(&sw, &out, None).unwrap();
+    let again = run_folders(&readings, &FolderOptions::default()).unwrap();
+    assert_eq!((again.finished, again.total), (4, 4));
+    assert_a_third_seed_grows_a_reading(a.path(), b.path(), &sw);
 }
 
 #[test]
