@@ -224,7 +224,7 @@ fn assert_a_third_seed_grows_a_reading(a: &Path, b: &Path, sw: &Sweep) {
     // Loading the screen again at its own 2 runs (as `--score-only` or the
     // next stage do) keeps the grown reading's third seed: a folder never
     // shrinks.
-    let readings = folder_readings(&sw, &out, None).unwrap();
+    let readings = folder_readings(sw, &out, None).unwrap();
     let base = readings.iter().find(|r| r.spec.name == "base").unwrap();
     assert_eq!(base.exp.scenario().experiment.runs, 3);
     let again = run_folders(&readings, &FolderOptions::default()).unwrap();
