@@ -18,7 +18,7 @@
 //! ```
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome, Selection};
+use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome};
 use std::path::{Path, PathBuf};
 
 fn golden(name: &str) -> PathBuf {
@@ -31,16 +31,9 @@ fn run(scenario: &str, out: &Path, threads: usize) {
     let loaded = LoadedScenario::load(&golden(scenario)).unwrap();
     let exp = Experiment::build(loaded).unwrap();
     let opts = RunOptions {
-        out: out.to_path_buf(),
         threads: Some(threads),
-        resume: false,
-        force: false,
-        selection: Selection::All,
-        quiet: true,
         timing: true, // the scenario's `timing = false` must win
-        generation_delay: None,
-        trace: false,
-        checkpoint_interval: Default::default(),
+        ..RunOptions::new(out)
     };
     let outcome = experiment::run(&exp, &opts).unwrap();
     assert!(matches!(outcome, RunOutcome::Complete(_)), "{outcome:?}");

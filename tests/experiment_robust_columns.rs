@@ -35,16 +35,10 @@ generations = 2
 fn run(scenario: &Path, out: &Path, resume: bool) {
     let exp = Experiment::build(LoadedScenario::load(scenario).unwrap()).unwrap();
     let opts = RunOptions {
-        out: out.to_path_buf(),
         threads: Some(1),
         resume,
-        force: false,
-        selection: Default::default(),
-        quiet: true,
         timing: false,
-        checkpoint_interval: Default::default(),
-        generation_delay: None,
-        trace: false,
+        ..RunOptions::new(out)
     };
     let outcome = experiment::run(&exp, &opts).unwrap();
     assert!(matches!(outcome, RunOutcome::Complete(_)), "{outcome:?}");

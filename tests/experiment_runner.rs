@@ -100,16 +100,11 @@ fn experiment(seed: u64) -> Experiment {
 
 fn opts(out: &Path, threads: usize, selection: Selection, resume: bool) -> RunOptions {
     RunOptions {
-        out: out.to_path_buf(),
         threads: Some(threads),
         resume,
-        force: false,
         selection,
-        quiet: true,
         timing: false,
-        generation_delay: None,
-        trace: false,
-        checkpoint_interval: Default::default(),
+        ..RunOptions::new(out)
     }
 }
 

@@ -250,16 +250,9 @@ fn golden_tiny_sweep() {
     let exp = Experiment::build(base).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let opts = nepso::experiment::RunOptions {
-        out: tmp.path().to_path_buf(),
         threads: Some(1),
-        resume: false,
-        force: false,
-        selection: nepso::experiment::Selection::All,
-        quiet: true,
         timing: false,
-        generation_delay: None,
-        trace: false,
-        checkpoint_interval: Default::default(),
+        ..nepso::experiment::RunOptions::new(tmp.path())
     };
     let nepso::experiment::RunOutcome::Complete(summary) =
         nepso::experiment::run(&exp, &opts).unwrap()

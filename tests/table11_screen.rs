@@ -142,16 +142,9 @@ fn assert_scores_follow_the_curves(tmp: &Path, sw: &Sweep, scores: &[table11::Re
         experiment::run(
             &exp,
             &RunOptions {
-                out: direct.clone(),
                 threads: Some(1),
-                resume: false,
-                force: false,
-                selection: Default::default(),
-                quiet: true,
                 timing: false,
-                checkpoint_interval: Default::default(),
-                generation_delay: None,
-                trace: false,
+                ..RunOptions::new(direct.clone())
             },
         )
         .unwrap();

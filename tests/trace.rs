@@ -71,16 +71,10 @@ fn run(text: &str, dir: &Path, out: &str, trace: bool) -> Experiment {
     std::fs::write(&path, text).unwrap();
     let exp = Experiment::build(LoadedScenario::load(&path).unwrap()).unwrap();
     let opts = RunOptions {
-        out: dir.join(out),
         threads: Some(2),
-        resume: false,
-        force: false,
-        selection: Default::default(),
-        quiet: true,
         timing: false,
-        checkpoint_interval: Default::default(),
-        generation_delay: None,
         trace,
+        ..RunOptions::new(dir.join(out))
     };
     let outcome = experiment::run(&exp, &opts).unwrap();
     assert!(matches!(outcome, RunOutcome::Complete(_)), "{outcome:?}");

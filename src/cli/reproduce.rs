@@ -64,16 +64,13 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     let mut outs = Vec::new();
     for (exp, file) in exps.iter().zip(&files) {
         let opts = RunOptions {
-            out: args.out_root.join(&exp.scenario().experiment.name),
             threads: args.flags.threads,
             resume: !args.force,
             force: args.force,
-            selection: Default::default(),
             quiet: args.flags.quiet,
             timing: !args.flags.no_timing,
-            generation_delay: None,
-            trace: false,
             checkpoint_interval: Duration::from_secs_f64(args.flags.checkpoint_secs),
+            ..RunOptions::new(args.out_root.join(&exp.scenario().experiment.name))
         };
         eprintln!("== {} -> {}", file.display(), opts.out.display());
         match experiment::run(exp, &opts)? {

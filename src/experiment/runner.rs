@@ -71,6 +71,28 @@ pub struct RunOptions {
     pub trace: bool,
 }
 
+impl RunOptions {
+    /// Every job into `out`, on all cores, from scratch (neither `resume`
+    /// nor `force`), quiet, with timing, a checkpoint after every
+    /// generation, no trace: the library's starting point, which callers
+    /// change field by field (`RunOptions { threads: Some(1),
+    /// ..RunOptions::new(out) }`); the CLI sets those its flags name.
+    pub fn new(out: impl Into<PathBuf>) -> Self {
+        RunOptions {
+            out: out.into(),
+            threads: None,
+            resume: false,
+            force: false,
+            selection: Selection::All,
+            quiet: true,
+            timing: true,
+            checkpoint_interval: Duration::ZERO,
+            generation_delay: None,
+            trace: false,
+        }
+    }
+}
+
 /// What a run ended with.
 #[derive(Debug)]
 pub enum RunOutcome {
