@@ -3,34 +3,10 @@
 //! file without them), and drops them once the rows they describe change.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::tiny::BIPED;
 use nepso::experiment::robust_columns::{add_robustness_columns, holds_robustness_of};
 use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome};
 use std::path::Path;
-
-const TINY: &str = r#"
-[experiment]
-name = "tiny-robust-columns"
-seed = 5
-runs = 2
-timing = false
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-t_pre = 0.1
-
-[interpretation]
-
-[[methods]]
-name = "Canonical PSO"
-algorithm = "canonical"
-swarm = 3
-generations = 2
-"#;
 
 fn run(scenario: &Path, out: &Path, resume: bool) {
     let exp = Experiment::build(LoadedScenario::load(scenario).unwrap()).unwrap();
@@ -48,7 +24,7 @@ fn run(scenario: &Path, out: &Path, resume: bool) {
 fn a_resume_keeps_the_robustness_columns_of_the_same_rows() {
     let tmp = tempfile::tempdir().unwrap();
     let scenario = tmp.path().join("s.toml");
-    std::fs::write(&scenario, TINY).unwrap();
+    std::fs::write(&scenario, BIPED).unwrap();
     let out = tmp.path().join("out");
     run(&scenario, &out, false);
     let best = out.join("best-params.csv");
@@ -68,7 +44,11 @@ fn a_resume_keeps_the_robustness_columns_of_the_same_rows() {
     assert_eq!(std::fs::read_to_string(&best).unwrap(), with);
 
     // Other rows (one value changed): the columns describe them no more.
-    let changed = plain.replacen("Canonical PSO,", "Canonical PSO ,", 1);
+    let mut lines: Vec<String> = plain.lines().map(String::from).collect();
+    let mut first: Vec<&str> = lines[1].split(',').collect();
+    first[1] = "99"; // another run of that method
+    lines[1] = first.join(",");
+    let changed = lines.join("\n") + "\n";
     assert_ne!(changed, plain);
     assert!(!holds_robustness_of(&best, &changed));
 }

@@ -9,38 +9,7 @@ use nepso::experiment::store::{self, RunRecord};
 use nepso::experiment::{self, Experiment, Job, LoadedScenario, RunOptions, RunOutcome};
 use std::path::Path;
 
-const BIPED: &str = r#"
-[experiment]
-name = "tiny-trace"
-seed = 3
-runs = 2
-timing = false
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-t_pre = 0.1
-
-[interpretation]
-
-[[methods]]
-name = "PSO Variant 3"
-algorithm = "variant3"
-swarm = 3
-generations = 3
-
-[[methods]]
-name = "NEPSO"
-algorithm = "nepso"
-swarm = 4
-generations = 4
-k = 3
-m = 8
-"#;
+use crate::support::tiny::BIPED;
 
 const SPHERE: &str = r#"
 [experiment]

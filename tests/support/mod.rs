@@ -9,3 +9,5 @@ pub mod ode_abort;
 pub mod scenes;
 #[cfg(feature = "cli")]
 pub mod sphere;
+#[cfg(feature = "cli")]
+pub mod tiny;
