@@ -91,12 +91,19 @@ impl PaperProtocol {
     }
 }
 
+/// A method of the paper (not one of the context baselines CMA-ES and
+/// random search).
+fn is_paper_method(a: Algorithm) -> bool {
+    !matches!(a, Algorithm::Cmaes | Algorithm::Random)
+}
+
 /// The budget of a scenario's paper methods (the context baselines CMA-ES
 /// and random search are left out).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Budget {
-    /// The swarm size of every paper method but variant 3, if they agree.
-    pub swarm: Option<usize>,
+    /// The swarm sizes of the paper methods but variant 3, in the
+    /// scenario's order (empty when variant 3 is alone).
+    pub other_swarms: Vec<usize>,
     /// Variant 3's swarm size, if it is in the scenario.
     pub variant3_swarm: Option<usize>,
     /// The largest "Max generation" of the paper methods.
@@ -110,19 +117,15 @@ pub struct Budget {
 impl Budget {
     /// The budget of `s`.
     pub fn of(s: &Scenario) -> Budget {
-        let paper = |a: Algorithm| !matches!(a, Algorithm::Cmaes | Algorithm::Random);
+        let paper = is_paper_method;
         let others: Vec<usize> = s
             .methods
             .iter()
             .filter(|m| paper(m.algorithm) && m.algorithm != Algorithm::Variant3)
             .map(|m| m.swarm)
             .collect();
-        let swarm = others
-            .first()
-            .copied()
-            .filter(|&n| others.iter().all(|&m| m == n));
         Budget {
-            swarm,
+            other_swarms: others,
             variant3_swarm: s
                 .methods
                 .iter()
@@ -140,10 +143,19 @@ impl Budget {
         }
     }
 
+    /// The swarm size of the paper methods but variant 3, if they agree.
+    pub fn swarm(&self) -> Option<usize> {
+        let first = *self.other_swarms.first()?;
+        self.other_swarms
+            .iter()
+            .all(|&n| n == first)
+            .then_some(first)
+    }
+
     /// Whether this budget is smaller than `p` anywhere (a swarm, the
     /// generations or the runs): a quick budget.
     pub fn is_below(&self, p: &PaperProtocol) -> bool {
-        self.swarm.is_some_and(|n| n < p.swarm)
+        self.other_swarms.iter().any(|&n| n < p.swarm)
             || self.variant3_swarm.is_some_and(|n| n < p.variant3_swarm)
             || self.generations < p.generations
             || self.runs < p.runs
@@ -153,7 +165,7 @@ impl Budget {
     /// Whether one search of this budget is the paper's (the same swarms
     /// and generations, at least its runs, our T_pre).
     pub fn is_papers(&self, p: &PaperProtocol) -> bool {
-        self.swarm.is_none_or(|n| n == p.swarm)
+        self.other_swarms.iter().all(|&n| n == p.swarm)
             && self.variant3_swarm.is_none_or(|n| n == p.variant3_swarm)
             && self.generations == p.generations
             && self.runs >= p.runs
@@ -173,9 +185,12 @@ pub fn budget_line(s: &Scenario) -> Option<String> {
         return None;
     }
     let mut parts = Vec::new();
-    match (b.swarm, b.variant3_swarm) {
+    match (b.swarm(), b.variant3_swarm) {
         (Some(n), Some(v)) if n != v => parts.push(format!("swarm {n} (variant 3 {v})")),
         (Some(n), _) => parts.push(format!("swarm {n}")),
+        (None, Some(v)) if b.other_swarms.is_empty() => {
+            parts.push(format!("swarm {v} (variant 3 alone)"))
+        }
         (None, Some(v)) => parts.push(format!("swarm: variant 3 {v}, the others differ")),
         (None, None) => parts.push("swarm: differs by method".into()),
     }
@@ -241,5 +256,24 @@ mod tests {
         ] {
             assert_eq!(budget_line(&scenario(full)), None, "{full}");
         }
+    }
+
+    #[test]
+    fn a_variant_3_alone_is_not_said_to_differ_from_others() {
+        let alone = budget_line(&scenario(
+            "scenarios/cpg-study/variant3-swarm50-block-a.toml",
+        ));
+        let alone = alone.unwrap();
+        assert!(
+            alone.starts_with("budget: swarm 50 (variant 3 alone), 50 generations"),
+            "{alone}"
+        );
+        let mut mixed = scenario("scenarios/paper-fit/fig17-cpg-search.toml");
+        mixed.methods[0].swarm = 40; // canonical 40, the other PSOs 50
+        let mixed = budget_line(&mixed).unwrap();
+        assert!(
+            mixed.contains("swarm: variant 3 30, the others differ"),
+            "{mixed}"
+        );
     }
 }
