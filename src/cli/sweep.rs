@@ -42,10 +42,13 @@ pub struct SweepArgs {
     /// runs already finished.
     #[arg(long)]
     pub score_only: bool,
-    /// Folder sweeps (the Table 11 screen): print the next stage's
-    /// `[[sweep.cases]]` (the 10 best single readings under the paper-fit
-    /// optimiser reading, the pairs of the 5 best) from the finished runs'
-    /// ranking, then stop.
+    /// Folder sweeps: print the next stage's `[[sweep.cases]]` from the
+    /// finished runs' ranking, then stop. The Table 11 screen (`rank_by =
+    /// "table11_shape"`): the 10 best single readings under the paper-fit
+    /// optimiser reading and the pairs of the 5 best. The NEPSO screen
+    /// (`rank_by = "walk_shape"`): stage 2, the other bandwidths of the best
+    /// readings; then stage 3, a larger K for the best of stages 1–2
+    /// (`nepso::experiment::sweep::nepso_stages`).
     #[arg(long)]
     pub next_stage: bool,
     /// Folder sweeps: print what is left and how long it should take
