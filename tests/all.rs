@@ -27,6 +27,7 @@ mod experiment_cli;
 mod experiment_golden;
 mod experiment_merge_timing;
 mod experiment_robust_columns;
+mod experiment_walks;
 mod experiment_runner;
 mod limits_entry_points;
 mod ode_crash;

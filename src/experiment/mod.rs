@@ -30,6 +30,7 @@ pub mod setup;
 pub mod store;
 pub mod sweep;
 pub mod trace;
+pub mod walks;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;
