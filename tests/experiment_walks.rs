@@ -52,5 +52,8 @@ fn walks_follow_the_records_and_missing_ones_are_named() {
     let e = folder_walks(&out).unwrap_err().to_string();
     assert!(e.contains("missing 1 job record(s)"), "{e}");
     let e = folder_walks(tmp.path()).unwrap_err();
-    assert!(format!("{e:#}").contains("a `nepso run` output folder?"), "{e:#}");
+    assert!(
+        format!("{e:#}").contains("a `nepso run` output folder?"),
+        "{e:#}"
+    );
 }

@@ -2,7 +2,7 @@
 //! run` folders of the biped, such as the confirmation's control, which is
 //! not a sweep reading. Each run's final best is replayed (one nominal
 //! episode of the folder's own robot) for torso_x and S_max, and counted
-//! as [`sweep::table11`] counts it in a screen: in eq. 28 by its branch
+//! as [`super::sweep::table11`] counts it in a screen: in eq. 28 by its branch
 //! tag, a walk when also torso_x + S_max ≥ [`WALK_METRES`].
 
 use super::outputs::load_records;
