@@ -27,8 +27,8 @@ fn walks_follow_the_records_and_missing_ones_are_named() {
     let rows = folder_walks(&out).unwrap();
     assert_eq!(rows.len(), 2);
     let curves = std::fs::read_to_string(out.join("curves.csv")).unwrap();
-    for r in &rows {
-        assert_eq!(r.ends.len(), 2, "{}", r.method);
+    for r in rows.iter().map(|r| &r.score) {
+        assert_eq!(r.runs.len(), 2, "{}", r.method);
         // In eq. 28 as the last curve row of each run says.
         let eq28 = (0..2)
             .filter(|run| {
@@ -41,8 +41,8 @@ fn walks_follow_the_records_and_missing_ones_are_named() {
             .count();
         assert_eq!(r.eq28_runs(), eq28, "{}", r.method);
         assert!(r.walk_runs() <= r.eq28_runs());
-        assert!(r.ends.iter().all(|e| e.gait.is_some()));
-        assert!(r.median_distance().is_finite());
+        assert!(r.runs.iter().all(|e| e.gait.is_some()));
+        assert!(r.median_walk_distance().is_finite());
     }
     let md = walks_markdown(&rows);
     assert!(md.contains("| 1 | ") && md.contains("| 2 | "), "{md}");

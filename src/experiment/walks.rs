@@ -9,46 +9,21 @@ use super::outputs::load_records;
 use super::scenario::LoadedScenario;
 use super::setup::Experiment;
 use super::store::OutDir;
-use super::sweep::table11::{RunEnd, WALK_METRES};
+use super::sweep::table11::{MethodScore, RunEnd, WALK_METRES};
+use crate::optim::Algorithm;
 use crate::stats::two_sample::fisher_exact_greater;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// One method of one folder: its runs' ends, replayed.
+/// One method of one folder: its runs' ends, replayed, scored as a
+/// screen scores them.
 #[derive(Debug, Clone)]
 pub struct MethodWalks {
     /// The folder, as given.
     pub folder: String,
-    /// The method's label.
-    pub method: String,
-    /// Its runs, in run order.
-    pub ends: Vec<RunEnd>,
-}
-
-impl MethodWalks {
-    /// Runs whose final best is in eq. 28.
-    pub fn eq28_runs(&self) -> usize {
-        self.ends.iter().filter(|e| e.eq28).count()
-    }
-    /// Runs that walk.
-    pub fn walk_runs(&self) -> usize {
-        self.ends.iter().filter(|e| e.walks()).count()
-    }
-    /// The median of torso_x + S_max over the runs' final bests.
-    pub fn median_distance(&self) -> f64 {
-        let mut d: Vec<f64> = self
-            .ends
-            .iter()
-            .filter_map(|e| e.gait.map(|(x, s)| x + s))
-            .collect();
-        d.sort_by(f64::total_cmp);
-        match d.len() {
-            0 => f64::NAN,
-            n if n % 2 == 1 => d[n / 2],
-            n => 0.5 * (d[n / 2 - 1] + d[n / 2]),
-        }
-    }
+    /// The method's runs and counts (no paper value, no best gait).
+    pub score: MethodScore,
 }
 
 /// The walks of every method of the biped search in `dir` (every job's
@@ -68,19 +43,20 @@ pub fn folder_walks(dir: &Path) -> Result<Vec<MethodWalks>> {
         .iter()
         .map(|m| MethodWalks {
             folder: dir.display().to_string(),
-            method: m.name.clone(),
-            ends: Vec::new(),
+            score: MethodScore {
+                method: m.name.clone(),
+                is_nepso: m.algorithm == Algorithm::Nepso,
+                runs: Vec::new(),
+                paper: None,
+                best_gait: None,
+            },
         })
         .collect();
     for rec in &records {
-        let mut end = RunEnd::of(rec);
-        if let Some(best) = &rec.best {
-            end.gait = problem
-                .nominal_outcome(&best.position)
-                .measurements
-                .map(|ms| (ms.torso_x, ms.s_max));
-        }
-        out[rec.method_index].ends.push(end);
+        out[rec.method_index]
+            .score
+            .runs
+            .push(RunEnd::replayed(rec, problem));
     }
     Ok(out)
 }
@@ -101,11 +77,11 @@ pub fn walks_markdown(rows: &[MethodWalks]) -> String {
             "| {} | {} | {} | {} | {} | {} | {:.2} m |",
             i + 1,
             r.folder,
-            r.method,
-            r.ends.len(),
-            r.eq28_runs(),
-            r.walk_runs(),
-            r.median_distance()
+            r.score.method,
+            r.score.runs.len(),
+            r.score.eq28_runs(),
+            r.score.walk_runs(),
+            r.score.median_walk_distance()
         );
     }
     if rows.len() > 1 {
@@ -121,14 +97,15 @@ pub fn walks_markdown(rows: &[MethodWalks]) -> String {
             for (j, b) in rows.iter().enumerate() {
                 if i == j {
                     s.push_str(" – |");
-                } else if a.ends.len() + b.ends.len() > FISHER_MAX_N {
+                } else if a.score.runs.len() + b.score.runs.len() > FISHER_MAX_N {
                     s.push_str(" (n > 120) |");
                 } else {
+                    let (a, b) = (&a.score, &b.score);
                     let p = fisher_exact_greater(
                         a.walk_runs() as u64,
-                        a.ends.len() as u64,
+                        a.runs.len() as u64,
                         b.walk_runs() as u64,
-                        b.ends.len() as u64,
+                        b.runs.len() as u64,
                     );
                     let _ = write!(s, " {p:.3} |");
                 }

@@ -65,6 +65,19 @@ impl RunEnd {
             gait: None,
         }
     }
+
+    /// From a run record, its final best replayed (one nominal episode of
+    /// `problem`) for torso_x and S_max.
+    pub fn replayed(r: &RunRecord, problem: &crate::biped::BipedProblem) -> Self {
+        let mut end = RunEnd::of(r);
+        if let Some(best) = &r.best {
+            end.gait = problem
+                .nominal_outcome(&best.position)
+                .measurements
+                .map(|ms| (ms.torso_x, ms.s_max));
+        }
+        end
+    }
     /// Whether the final best walks: in eq. 28, with torso_x + S_max at
     /// least [`WALK_METRES`] (unknown without a replay: false).
     pub fn walks(&self) -> bool {
@@ -306,6 +319,20 @@ pub fn ranking(scores: &[ReadingScore], rank: RankBy) -> Vec<usize> {
     order
 }
 
+/// Every method's records of reading `r`, and the runs every method has
+/// finished.
+fn finished_runs(r: &FolderReading) -> Result<(Vec<Vec<RunRecord>>, BTreeSet<usize>)> {
+    let n_runs = r.exp.scenario().experiment.runs;
+    let mut records = Vec::with_capacity(r.methods.len());
+    for m in &r.methods {
+        records.push(m.records(n_runs)?);
+    }
+    let runs = (0..n_runs)
+        .filter(|&run| records.iter().all(|recs| recs.iter().any(|x| x.run == run)))
+        .collect();
+    Ok((records, runs))
+}
+
 /// The score of a reading from its folders (its own, and those of the
 /// readings that share its jobs): the runs finished for every method; with
 /// `replay`, every run's final best is replayed for its torso_x and S_max
@@ -313,15 +340,7 @@ pub fn ranking(scores: &[ReadingScore], rank: RankBy) -> Vec<usize> {
 /// of every method has finished.
 pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingScore>> {
     let s = r.exp.scenario();
-    let n_runs = s.experiment.runs;
-    let mut records = Vec::with_capacity(r.methods.len());
-    for m in &r.methods {
-        records.push(m.records(n_runs)?);
-    }
-    // The runs every method has finished.
-    let runs: BTreeSet<usize> = (0..n_runs)
-        .filter(|&run| records.iter().all(|recs| recs.iter().any(|x| x.run == run)))
-        .collect();
+    let (records, runs) = finished_runs(r)?;
     if runs.is_empty() {
         return Ok(None);
     }
@@ -333,15 +352,9 @@ pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingSc
         let recs: Vec<&RunRecord> = recs.iter().filter(|x| runs.contains(&x.run)).collect();
         let ends: Vec<RunEnd> = recs
             .iter()
-            .map(|rec| {
-                let mut end = RunEnd::of(rec);
-                if let (Some(b), Some(best)) = (biped, rec.best.as_ref()) {
-                    end.gait = b
-                        .nominal_outcome(&best.position)
-                        .measurements
-                        .map(|ms| (ms.torso_x, ms.s_max));
-                }
-                end
+            .map(|rec| match biped {
+                Some(b) => RunEnd::replayed(rec, b),
+                None => RunEnd::of(rec),
             })
             .collect();
         // The best run's gait: the last of equal maxima, as `max_by` picks.
@@ -382,14 +395,7 @@ pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingSc
 /// paper's value marked).
 pub fn reading_figure(r: &FolderReading, stem: &std::path::Path) -> Result<()> {
     use crate::experiment::outputs::{band_series, search_panel_title};
-    let n_runs = r.exp.scenario().experiment.runs;
-    let mut records = Vec::with_capacity(r.methods.len());
-    for m in &r.methods {
-        records.push(m.records(n_runs)?);
-    }
-    let runs: BTreeSet<usize> = (0..n_runs)
-        .filter(|&run| records.iter().all(|recs| recs.iter().any(|x| x.run == run)))
-        .collect();
+    let (records, runs) = finished_runs(r)?;
     let direction = r.exp.problem.as_problem().direction();
     let series = r
         .methods
