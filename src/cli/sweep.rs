@@ -47,8 +47,9 @@ pub struct SweepArgs {
     /// "table11_shape"`): the 10 best single readings under the paper-fit
     /// optimiser reading and the pairs of the 5 best. The NEPSO screen
     /// (`rank_by = "walk_shape"`): stage 2, the other bandwidths of the best
-    /// readings; then stage 3, a larger K for the best of stages 1–2
-    /// (`nepso::experiment::sweep::nepso_stages`).
+    /// readings; then stage 3, a larger K for the best of stages 1–2; after
+    /// stage 3, the confirmation's readings, which also need the Tables 6–9
+    /// fits (`nepso::experiment::sweep::nepso_stages`).
     #[arg(long)]
     pub next_stage: bool,
     /// Folder sweeps: print what is left and how long it should take
@@ -166,10 +167,18 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
             }
         }
         match sw.spec.rank_by {
-            crate::experiment::sweep::RankBy::WalkShape => print!(
-                "{}",
-                crate::experiment::sweep::nepso_stages::next_stage(&readings, &scores)
-            ),
+            crate::experiment::sweep::RankBy::WalkShape => {
+                use crate::experiment::sweep::{nepso_stages, table69};
+                // After the last stage the confirmation's cases are chosen
+                // by the Tables 6–9 fit too (the same fits as the table's).
+                if nepso_stages::last_stage_is_in(&readings) {
+                    let fits = table69::fits(sw, &readings, out, args.threads, !args.quiet)?;
+                    for s in &mut scores {
+                        s.table69_fit = fits.as_ref().and_then(|f| f.get(&s.reading).copied());
+                    }
+                }
+                print!("{}", nepso_stages::next_stage(&readings, &scores))
+            }
             crate::experiment::sweep::RankBy::Table11Shape => {
                 print!("{}", table11::next_stage_cases(&readings, &scores, 10, 5))
             }

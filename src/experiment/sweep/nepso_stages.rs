@@ -6,7 +6,12 @@
 //! * stage 2: the [`STAGE2_TOP`] best readings with each of the other
 //!   bandwidths of [`BANDWIDTHS`];
 //! * stage 3: the [`STAGE3_TOP`] best readings of stages 1–2 with K =
-//!   [`STAGE3_K`].
+//!   [`STAGE3_K`];
+//! * then the confirmation's readings on block C
+//!   (`scenarios/cpg-study/nepso-confirm.toml`): the [`CONFIRM_FITTING`]
+//!   best with a Tables 6–9 fit of at most [`TABLE69_FIT_MARK`], and the
+//!   best regardless of fit if it is not among them (`base` is the
+//!   confirmation's own base reading).
 //!
 //! The cases are printed as `[[sweep.cases]]` TOML (`nepso sweep ...
 //! --next-stage`) and pasted into the sweep file unchanged. A reading is
@@ -15,7 +20,7 @@
 
 use super::folders::FolderReading;
 use super::spec::RankBy;
-use super::table11::{ranking, ReadingScore};
+use super::table11::{ranking, ReadingScore, TABLE69_FIT_MARK};
 use crate::optim::options::{Bandwidth, EBest, NepsoRule, Sampling, WhenFull};
 use crate::optim::{Algorithm, SwarmOptions};
 use std::fmt::Write as _;
@@ -26,6 +31,9 @@ pub const STAGE2_TOP: usize = 8;
 pub const STAGE3_TOP: usize = 12;
 /// Stage 3's K (Table 10's is 10).
 pub const STAGE3_K: usize = 30;
+/// How many readings with a Tables 6–9 fit of at most
+/// [`TABLE69_FIT_MARK`] the confirmation takes.
+pub const CONFIRM_FITTING: usize = 3;
 /// The screen's bandwidths: `fixed` h values, then the two rules.
 pub const BANDWIDTHS: [(Bandwidth, f64); 6] = [
     (Bandwidth::Fixed, 0.05),
@@ -147,8 +155,18 @@ impl NepsoFields {
     }
 }
 
-/// The next stage's cases from the ranking of the finished readings, or a
-/// comment saying that the last stage is in.
+/// Whether the screen's last stage (K = [`STAGE3_K`]) is in the sweep: then
+/// [`next_stage`] prints the confirmation's cases, which need the readings'
+/// Tables 6–9 fits in the scores.
+pub fn last_stage_is_in(readings: &[FolderReading]) -> bool {
+    readings
+        .iter()
+        .filter_map(NepsoFields::of)
+        .any(|f| f.k != 10)
+}
+
+/// The next stage's cases from the ranking of the finished readings; after
+/// the last stage, the confirmation's cases (see [`confirmation`]).
 pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
     let fields = |name: &str| {
         readings
@@ -163,8 +181,8 @@ pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String
         .collect();
     let stage1 = |f: &NepsoFields| (f.bandwidth, f.h) == (Bandwidth::Fixed, 0.1) && f.k == 10;
     let mut s = String::new();
-    if all.iter().any(|f| f.k != 10) {
-        s.push_str("# Stage 3 is in the sweep: the screen has no further stage.\n");
+    if last_stage_is_in(readings) {
+        s.push_str(&confirmation(readings, scores));
     } else if all.iter().any(|f| !stage1(f)) {
         let _ = writeln!(
             s,
@@ -189,6 +207,72 @@ pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String
                 }
                 s.push_str(&NepsoFields { bandwidth, h, ..*f }.case());
             }
+        }
+    }
+    s
+}
+
+/// The indices into `scores` that the confirmation takes, in the order
+/// [`confirmation`] prints them, each with why: `"fit"` or `"best
+/// regardless of fit"`.
+pub fn confirmation_picks(scores: &[ReadingScore]) -> Vec<(usize, &'static str)> {
+    let order = ranking(scores, RankBy::WalkShape);
+    let fits = |i: usize| scores[i].table69_fit.is_some_and(|f| f <= TABLE69_FIT_MARK);
+    let mut picked: Vec<(usize, &'static str)> = order
+        .iter()
+        .copied()
+        .filter(|&i| fits(i))
+        .take(CONFIRM_FITTING)
+        .map(|i| (i, "fit"))
+        .collect();
+    if let Some(&first) = order.first() {
+        if !picked.iter().any(|&(i, _)| i == first) {
+            picked.push((first, "best regardless of fit"));
+        }
+    }
+    picked
+}
+
+/// The confirmation's cases, by the rule written before the screen ran
+/// (docs/study-cpg.md, "The protocol"): in the walk ranking, the
+/// [`CONFIRM_FITTING`] best readings whose Tables 6–9 fit is at most
+/// [`TABLE69_FIT_MARK`], then the best regardless of fit if it is not among
+/// them. `base` is never printed: the confirmation sweep runs it as its own
+/// base reading. A reading without a computed fit counts as not fitting.
+pub fn confirmation(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
+    let order = ranking(scores, RankBy::WalkShape);
+    let picked = confirmation_picks(scores);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# The confirmation's readings (`nepso sweep ... --next-stage` after stage 3), from \
+         the walk ranking of {} readings: the {CONFIRM_FITTING} best with table69_fit <= \
+         {TABLE69_FIT_MARK}, and the best regardless of fit; `base` is the confirmation's own.",
+        scores.len()
+    );
+    for (i, why) in picked {
+        let r = &scores[i];
+        let rank = order.iter().position(|&j| j == i).map_or(0, |p| p + 1);
+        let fit = r
+            .table69_fit
+            .map_or_else(|| "none".to_string(), |f| format!("{f:.3}"));
+        let _ = write!(
+            s,
+            "\n# rank {rank} ({why}): `{}`, walk_shape {:.3}, table69_fit {fit}",
+            r.reading,
+            r.walk_shape()
+        );
+        if r.reading == "base" {
+            s.push_str(" -- the confirmation's base reading\n");
+            continue;
+        }
+        match readings
+            .iter()
+            .find(|x| x.spec.name == r.reading)
+            .and_then(NepsoFields::of)
+        {
+            Some(f) => s.push_str(&f.case()),
+            None => s.push_str(" -- no NEPSO in this reading\n"),
         }
     }
     s
@@ -232,5 +316,50 @@ mod tests {
         // The case parses back as a TOML table with the same fields.
         let t: toml::Table = toml::from_str(&case.replace("[[sweep.cases]]", "")).unwrap();
         assert_eq!(t["interpretation.bandwidth_h"].as_float(), Some(0.05));
+    }
+
+    fn score(name: &str, fit: Option<f64>) -> ReadingScore {
+        ReadingScore {
+            reading: name.into(),
+            fields: String::new(),
+            profile: "custom".into(),
+            methods: Vec::new(),
+            table69_fit: fit,
+        }
+    }
+
+    #[test]
+    fn the_confirmation_takes_three_fitting_readings_and_the_leader() {
+        // No runs: every key of the ranking ties, so it is by name (a, b, ...).
+        let scores = vec![
+            score("d", Some(0.2)),
+            score("a", Some(0.5)),
+            score("c", None),
+            score("b", Some(0.3)),
+            score("f", Some(0.1)),
+            score("e", Some(TABLE69_FIT_MARK)),
+        ];
+        let names = |p: Vec<(usize, &str)>| -> Vec<(String, String)> {
+            p.into_iter()
+                .map(|(i, w)| (scores[i].reading.clone(), w.to_string()))
+                .collect()
+        };
+        // b, d and e fit (0.35 is in); f fits but ranks fourth; a leads
+        // without fitting; c has no fit and does not count as fitting.
+        assert_eq!(
+            names(confirmation_picks(&scores)),
+            [
+                ("b", "fit"),
+                ("d", "fit"),
+                ("e", "fit"),
+                ("a", "best regardless of fit")
+            ]
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+        );
+        // A fitting leader is not taken twice.
+        let fitting: Vec<ReadingScore> = scores.iter().skip(3).cloned().collect();
+        let picks = confirmation_picks(&fitting);
+        assert_eq!(picks.len(), 3);
+        assert!(picks.iter().all(|&(_, w)| w == "fit"));
     }
 }
