@@ -51,5 +51,6 @@ mod report_markdown;
 mod reproduce_report;
 mod sweep;
 mod sweep_share_jobs;
+mod sweep_walk_cli;
 mod table11_screen;
 mod trace;

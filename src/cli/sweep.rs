@@ -213,7 +213,8 @@ const FIGURE_TOP: usize = 12;
 
 /// The Table 11 score of the finished runs: `<out>.csv` (one row per
 /// reading and method, in rank order), `<out>-power.csv` and the figure
-/// `<out>-eq28.svg/.png`; the ranking as Markdown on stdout.
+/// `<out>-eq28.svg/.png` (with the walk ranking also `<out>-walks.svg/.png`
+/// and the Fig. 17 folder `<out>-fig17/`); the ranking as Markdown on stdout.
 fn write_table11(
     sw: &Sweep,
     out: &Path,
@@ -248,6 +249,20 @@ fn write_table11(
         &table11::rate_groups(&scores, FIGURE_TOP, rank),
     )?;
     if rank == crate::experiment::sweep::RankBy::WalkShape {
+        // The walk counts that rank the readings, drawn like eq. 28's.
+        crate::plot::rate_bars(
+            &PathBuf::from(format!("{}-walks", out.display())),
+            &format!(
+                "{}: walk rate per method, best {FIGURE_TOP} readings",
+                sw.spec.name.as_deref().unwrap_or("sweep")
+            ),
+            &format!(
+                "fraction of runs whose final best walks (eq. 28, torso_x + S_max >= {} m; \
+                 95 % Wilson interval)",
+                table11::WALK_METRES
+            ),
+            &table11::walk_groups(&scores, FIGURE_TOP, rank),
+        )?;
         // Fig. 17 of `base` and of the best readings.
         let dir = PathBuf::from(format!("{}-fig17", out.display()));
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;

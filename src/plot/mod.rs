@@ -1,6 +1,7 @@
 //! Convergence figures (Figs. 11–14 and 17): the mean best fitness per
 //! generation, one line per method, as SVG and PNG; and the Table 11
-//! figure of eq. 28 rates per reading ([`eq28_rates`]).
+//! figures of eq. 28 and walk rates per reading ([`eq28_rates`],
+//! [`rate_bars`]).
 
 pub mod animate;
 mod bands;
@@ -8,7 +9,7 @@ pub mod gait;
 mod rates;
 
 pub use bands::{bands, quartiles, BandSeries, Panel};
-pub use rates::{eq28_rates, RateGroup};
+pub use rates::{eq28_rates, rate_bars, RateGroup};
 
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;

@@ -29,17 +29,28 @@ const WIDTH: u32 = 980;
 /// one horizontal bar per method (the colours follow the method's order,
 /// as in the convergence figures), whiskers for the Wilson interval.
 pub fn eq28_rates(stem: &Path, title: &str, groups: &[RateGroup]) -> Result<()> {
+    rate_bars(
+        stem,
+        title,
+        "fraction of runs whose final best is in eq. 28 (95 % Wilson interval)",
+        groups,
+    )
+}
+
+/// [`eq28_rates`] for any count of runs: `x_desc` says what the bars
+/// count (the groups' `bars` hold those counts instead of eq. 28's).
+pub fn rate_bars(stem: &Path, title: &str, x_desc: &str, groups: &[RateGroup]) -> Result<()> {
     let (svg, png) = super::figure_files(stem);
     let size = figure_size(groups);
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
-        draw(&root, title, groups)?;
+        draw(&root, title, x_desc, groups)?;
         root.present()
             .map_err(|e| anyhow!("{}: {e}", svg.display()))?;
     }
     {
         let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw(&root, title, groups)?;
+        draw(&root, title, x_desc, groups)?;
         root.present()
             .map_err(|e| anyhow!("{}: {e}", png.display()))?;
     }
@@ -58,6 +69,7 @@ fn figure_size(groups: &[RateGroup]) -> (u32, u32) {
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
+    x_desc: &str,
     groups: &[RateGroup],
 ) -> Result<()>
 where
@@ -76,7 +88,7 @@ where
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("fraction of runs whose final best is in eq. 28 (95 % Wilson interval)")
+        .x_desc(x_desc)
         .x_labels(14)
         .x_label_formatter(&|x| {
             if *x <= 1.0 + 1e-9 {

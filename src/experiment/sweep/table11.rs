@@ -495,6 +495,27 @@ pub fn rate_groups(
     top: usize,
     rank: RankBy,
 ) -> Vec<crate::plot::RateGroup> {
+    groups(scores, top, rank, PAPER_EQ28_ABOVE, MethodScore::eq28_runs)
+}
+
+/// The walk figure's groups ([`rate_groups`] with [`MethodScore::walk_runs`]):
+/// the paper's row counts a Table 11 value of at least
+/// [`PAPER_WALK_ABOVE`] as a walk (only NEPSO's 47.92 is).
+pub fn walk_groups(
+    scores: &[ReadingScore],
+    top: usize,
+    rank: RankBy,
+) -> Vec<crate::plot::RateGroup> {
+    groups(scores, top, rank, PAPER_WALK_ABOVE, MethodScore::walk_runs)
+}
+
+fn groups(
+    scores: &[ReadingScore],
+    top: usize,
+    rank: RankBy,
+    paper_above: f64,
+    count: fn(&MethodScore) -> usize,
+) -> Vec<crate::plot::RateGroup> {
     let mut groups = Vec::new();
     if let Some(first) = scores.first() {
         groups.push(crate::plot::RateGroup {
@@ -503,8 +524,8 @@ pub fn rate_groups(
                 .methods
                 .iter()
                 .map(|m| {
-                    let stood = m.paper.is_some_and(|p| p > PAPER_EQ28_ABOVE);
-                    (m.method.clone(), u64::from(stood), 1)
+                    let counted = m.paper.is_some_and(|p| p > paper_above);
+                    (m.method.clone(), u64::from(counted), 1)
                 })
                 .collect(),
         });
@@ -516,7 +537,7 @@ pub fn rate_groups(
             bars: r
                 .methods
                 .iter()
-                .map(|m| (m.method.clone(), m.eq28_runs() as u64, m.runs.len() as u64))
+                .map(|m| (m.method.clone(), count(m) as u64, m.runs.len() as u64))
                 .collect(),
         });
     }
@@ -526,6 +547,12 @@ pub fn rate_groups(
 /// A Table 11 value above this is eq. 28's (a robot that stood T_pre
 /// scores at least C_add = 20 there); the paper prints values only.
 pub const PAPER_EQ28_ABOVE: f64 = 20.0;
+
+/// A Table 11 value above this is a walk: eq. 28 is C_add + 20 (torso_x +
+/// S_max) − 5 |torso_z| with C_add = 20, so a value above 20 + 20 ×
+/// [`WALK_METRES`] = 40 has torso_x + S_max above [`WALK_METRES`] whatever
+/// torso_z is.
+pub const PAPER_WALK_ABOVE: f64 = PAPER_EQ28_ABOVE + 20.0 * WALK_METRES;
 
 /// The readings in rank order as a Markdown table: eq. 28 counts per
 /// method, medians, and the scores of `rank` (with `walk_shape`: the walk
@@ -760,6 +787,26 @@ mod tests {
             ],
             table69_fit: None,
         }
+    }
+
+    #[test]
+    fn walk_groups_count_walks_and_read_the_paper_by_its_value() {
+        let mut r = reading();
+        r.methods[0].paper = Some(9.3);
+        r.methods[2].paper = Some(47.92);
+        // NEPSO's second run walks (1.2 m); its first only stands (0.3 m).
+        r.methods[2].runs[0].gait = Some((0.2, 0.1));
+        r.methods[2].runs[1].gait = Some((0.9, 0.3));
+        let g = walk_groups(std::slice::from_ref(&r), 5, RankBy::WalkShape);
+        assert_eq!(g.len(), 2);
+        let paper: Vec<u64> = g[0].bars.iter().map(|b| b.1).collect();
+        assert_eq!(paper, [0, 0, 1]);
+        let counts: Vec<(u64, u64)> = g[1].bars.iter().map(|b| (b.1, b.2)).collect();
+        assert_eq!(counts, [(0, 2), (0, 2), (1, 2)]);
+        // The eq. 28 figure of the same reading counts both NEPSO runs.
+        let e = rate_groups(std::slice::from_ref(&r), 5, RankBy::WalkShape);
+        assert_eq!(e[1].bars[2].1, 2);
+        assert_eq!(PAPER_WALK_ABOVE, 40.0);
     }
 
     #[test]
