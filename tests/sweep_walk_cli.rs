@@ -4,41 +4,17 @@
 //! stage 2's cases, then, once a K = 30 reading is in, the confirmation's.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::tiny::BIPED;
 use std::path::Path;
 use std::process::Command;
 
-const METHODS: &str = r#"
-[experiment]
-name = "tiny-walk"
-seed = 1
-runs = 1
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-t_pre = 0.1
-
-[interpretation]
-
-[[methods]]
-name = "PSO Variant 3"
-algorithm = "variant3"
-swarm = 3
-generations = 2
-
-[[methods]]
-name = "NEPSO"
-algorithm = "nepso"
-swarm = 4
-generations = 2
-# Table 10's K: the screen's stages tell K = 30 readings by it.
-k = 10
-m = 12
-"#;
+/// The tiny search of `support::tiny`, with Table 10's K: the screen's
+/// stages tell a K = 30 reading by it.
+fn methods() -> String {
+    let m = BIPED.replace("k = 3\nm = 8\n", "k = 10\nm = 12\n");
+    assert_ne!(m, BIPED);
+    m
+}
 
 const SWEEP: &str = r#"
 [sweep]
@@ -86,7 +62,7 @@ fn nepso(dir: &Path, args: &[&str]) -> String {
 fn a_walk_screen_writes_its_figures_and_prints_its_next_stages() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    std::fs::write(dir.join("tiny-walk-base.toml"), METHODS).unwrap();
+    std::fs::write(dir.join("tiny-walk-base.toml"), methods()).unwrap();
     std::fs::write(dir.join("walk.toml"), SWEEP).unwrap();
     nepso(dir, &["sweep", "walk.toml", "--threads", "2", "-q"]);
     let out = dir.join("results");
