@@ -3,8 +3,12 @@
 //! the bases (the four table scenarios), the seed block and the runs; its
 //! readings are replaced by the folder sweep's own (the same names and
 //! overrides, less the `biped.` ones, which a test function does not
-//! have), so a robot reading and its Tables 6–9 fit are the same reading by
-//! construction. The fit is the numerical study's ([`super::report`]).
+//! have, and less a method's `k` and `m`: those are each experiment's
+//! budget, printed by the paper for the robot in Table 10 and for the
+//! functions in Table 5, which the fit keeps, as docs/study-cpg.md wrote
+//! before the screen), so a robot reading and its Tables 6–9 fit are the
+//! same NEPSO reading by construction. The fit is the numerical study's
+//! ([`super::report`]).
 
 use super::execute::{run_sweep, SweepOptions};
 use super::expand::Sweep;
@@ -34,7 +38,7 @@ pub fn fit_sweep(sweep: &Sweep, readings: &[FolderReading]) -> Result<Option<Swe
             let mut case = toml::Table::new();
             case.insert("name".into(), toml::Value::String(r.spec.name.clone()));
             for (k, v) in &r.spec.overrides {
-                if !k.starts_with("biped.") {
+                if carries_over(k) {
                     case.insert(k.clone(), v.clone());
                 }
             }
@@ -42,6 +46,19 @@ pub fn fit_sweep(sweep: &Sweep, readings: &[FolderReading]) -> Result<Option<Swe
         })
         .collect();
     Ok(Some(fit))
+}
+
+/// Whether a robot reading's override `key` is part of its NEPSO reading,
+/// and so of its Tables 6–9 fit: not the robot's own (`biped.`), not a
+/// method's K or M (`methods.<method>.k` / `.m`, the experiment's budget).
+pub fn carries_over(key: &str) -> bool {
+    if key.starts_with("biped.") {
+        return false;
+    }
+    match key.strip_prefix("methods.") {
+        Some(rest) => !(rest.ends_with(".k") || rest.ends_with(".m")),
+        None => true,
+    }
 }
 
 /// Run the fit sweep of `sweep` for `readings` (in memory, seconds to
@@ -84,4 +101,19 @@ pub fn fits(
             .map(|s| (res.readings[s.reading].name.clone(), s.fit))
             .collect(),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::carries_over;
+
+    #[test]
+    fn the_fit_keeps_nepso_fields_and_drops_the_robot_and_the_budget() {
+        assert!(carries_over("interpretation.sampling"));
+        assert!(carries_over("interpretation.bandwidth_h"));
+        assert!(carries_over("methods.nepso.alpha"));
+        assert!(!carries_over("biped.model.inertia_radius"));
+        assert!(!carries_over("methods.nepso.k"));
+        assert!(!carries_over("methods.nepso.m"));
+    }
 }
