@@ -29,7 +29,9 @@ use std::fmt::Write as _;
 pub const STAGE2_TOP: usize = 8;
 /// How many readings of stages 1–2 get K = [`STAGE3_K`].
 pub const STAGE3_TOP: usize = 12;
-/// Stage 3's K (Table 10's is 10).
+/// Table 10's K, the screen's until stage 3.
+pub const TABLE10_K: usize = 10;
+/// Stage 3's K (Table 10's is [`TABLE10_K`]).
 pub const STAGE3_K: usize = 30;
 /// How many readings with a Tables 6–9 fit of at most
 /// [`TABLE69_FIT_MARK`] the confirmation takes.
@@ -87,7 +89,7 @@ impl NepsoFields {
             e_best: o.e_best,
             when_full: o.when_full,
             rule: o.nepso_rule,
-            k: m.config.k.unwrap_or(10),
+            k: m.config.k.unwrap_or(crate::optim::config::TABLE5_K),
         })
     }
 
@@ -100,7 +102,7 @@ impl NepsoFields {
     }
 
     /// The reading's name: `sampling-bandwidth-e_best-when_full`, plus
-    /// `-kK` when K is not Table 10's 10.
+    /// `-kK` when K is not Table 10's [`TABLE10_K`].
     pub fn name(&self) -> String {
         let mut n = format!(
             "{}-{}-{}-{}",
@@ -109,7 +111,7 @@ impl NepsoFields {
             label(&self.e_best),
             label(&self.when_full)
         );
-        if self.k != 10 {
+        if self.k != TABLE10_K {
             let _ = write!(n, "-k{}", self.k);
         }
         n
@@ -148,7 +150,7 @@ impl NepsoFields {
             "\"interpretation.nepso_rule\" = {}",
             q(label(&self.rule))
         );
-        if self.k != 10 {
+        if self.k != TABLE10_K {
             let _ = writeln!(s, "\"methods.nepso.k\" = {}", self.k);
         }
         s
@@ -162,7 +164,7 @@ pub fn last_stage_is_in(readings: &[FolderReading]) -> bool {
     readings
         .iter()
         .filter_map(NepsoFields::of)
-        .any(|f| f.k != 10)
+        .any(|f| f.k != TABLE10_K)
 }
 
 /// The next stage's cases from the ranking of the finished readings; after
@@ -179,7 +181,8 @@ pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String
         .into_iter()
         .filter_map(|i| fields(&scores[i].reading))
         .collect();
-    let stage1 = |f: &NepsoFields| (f.bandwidth, f.h) == (Bandwidth::Fixed, 0.1) && f.k == 10;
+    let stage1 =
+        |f: &NepsoFields| (f.bandwidth, f.h) == (Bandwidth::Fixed, 0.1) && f.k == TABLE10_K;
     let mut s = String::new();
     if last_stage_is_in(readings) {
         s.push_str(&confirmation(readings, scores));
