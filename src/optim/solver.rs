@@ -135,21 +135,21 @@ pub struct SolverState {
 
 /// Algorithm-specific state.
 ///
-/// The one circle of the house on purpose (ARCHITECTURE.md): this enum
-/// names each solver's state, so this file imports `swarm.rs`, `cmaes.rs`
-/// and `random_search.rs`, which implement [`Solver`] from here. An enum,
-/// not a `Box<dyn Any>`, so that a checkpoint is plain serde data and a
-/// solver given a foreign state fails loudly.
+/// This enum names each solver's state, so this file imports each
+/// solver's `state.rs` (plain data, importing nothing from here), never
+/// the algorithm that implements [`Solver`]: no circle. An enum, not a
+/// `Box<dyn Any>`, so that a checkpoint is plain serde data and a solver
+/// given a foreign state fails loudly.
 // One state per run: the size difference between variants does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum InnerState {
     /// The five swarm methods (canonical PSO, variants 1-3, NEPSO).
-    Swarm(super::swarm::SwarmState),
+    Swarm(super::swarm::state::SwarmState),
     /// CMA-ES (context baseline, not from the paper).
-    Cmaes(super::cmaes::CmaState),
+    Cmaes(super::cmaes::state::CmaState),
     /// Uniform random search (context baseline, not from the paper).
-    Random(super::random_search::RandomState),
+    Random(super::random_search::state::RandomState),
 }
 
 /// Run a solver to completion on a problem, calling `observe` after every

@@ -15,7 +15,8 @@
 
 mod dispatch;
 mod moves;
-mod state;
+// `pub(crate)` so that `solver.rs` can name the state without the algorithm.
+pub(crate) mod state;
 
 pub use moves::{clamp_velocity, handle_bound};
 pub use state::{Scratch, SwarmState, SweepFactors, SweepPlan};

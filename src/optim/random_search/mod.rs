@@ -1,27 +1,16 @@
 //! Uniform random search: a context baseline, NOT from the paper. Every
 //! generation draws `n` positions uniformly in the box.
 
+// `pub(crate)` so that `solver.rs` can name the state without the algorithm.
+pub(crate) mod state;
+
+pub use state::RandomState;
+
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::Draws;
 use super::solver::update_progress;
 use super::solver::{InnerState, Progress, Solver, SolverState};
 use crate::seed::SearchRng;
-use serde::{Deserialize, Serialize};
-
-/// The state of a random search.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RandomState {
-    /// Lower corner.
-    pub lower: Vec<f64>,
-    /// Upper corner.
-    pub upper: Vec<f64>,
-    /// Minimise or maximise.
-    pub direction: Direction,
-    /// The positions of the last ask, flat.
-    pub positions: Vec<f64>,
-    /// Whether an ask awaits its tell.
-    pub pending: bool,
-}
 
 /// Uniform random search with `n` samples per generation.
 #[derive(Debug, Clone)]

@@ -5,6 +5,11 @@
 //! the update (so the distribution follows what was evaluated). The initial
 //! mean is uniform in the box, the initial step `sigma0` of the range.
 
+// `pub(crate)` so that `solver.rs` can name the state without the algorithm.
+pub(crate) mod state;
+
+pub use state::CmaState;
+
 use super::problem::{Bounds, Direction, Evaluation};
 use super::rules::Draws;
 use super::solver::{sanitize, update_progress};
@@ -13,38 +18,6 @@ use crate::seed::SearchRng;
 use nalgebra::{DMatrix, SymmetricEigen};
 use rand::Rng;
 use rand_distr::StandardNormal;
-use serde::{Deserialize, Serialize};
-
-/// The state of a CMA-ES run (normalised coordinates).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CmaState {
-    /// Lower corner.
-    pub lower: Vec<f64>,
-    /// Upper corner.
-    pub upper: Vec<f64>,
-    /// Minimise or maximise.
-    pub direction: Direction,
-    /// Distribution mean.
-    pub mean: Vec<f64>,
-    /// Step size.
-    pub sigma: f64,
-    /// Covariance, row-major `n x n`.
-    pub cov: Vec<f64>,
-    /// Evolution path of sigma.
-    pub ps: Vec<f64>,
-    /// Evolution path of C.
-    pub pc: Vec<f64>,
-    /// Eigenvectors of `cov` (row-major, as columns), from the last ask.
-    pub basis: Vec<f64>,
-    /// Square roots of the eigenvalues of `cov`, from the last ask.
-    pub scales: Vec<f64>,
-    /// Candidates of the last ask (normalised, repaired), flat.
-    pub candidates: Vec<f64>,
-    /// Completed updates.
-    pub updates: usize,
-    /// Whether an ask awaits its tell.
-    pub pending: bool,
-}
 
 /// The strategy parameters.
 #[derive(Debug, Clone)]
