@@ -211,6 +211,16 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
 /// How many readings the Table 11 figure shows.
 const FIGURE_TOP: usize = 12;
 
+/// The figures' title says which readings they show: all of them, or the
+/// best [`FIGURE_TOP`] of how many.
+fn shown(readings: usize) -> String {
+    if readings <= FIGURE_TOP {
+        format!("its {readings} readings")
+    } else {
+        format!("best {FIGURE_TOP} of {readings} readings")
+    }
+}
+
 /// The Table 11 score of the finished runs: `<out>.csv` (one row per
 /// reading and method, in rank order), `<out>-power.csv` and the figure
 /// `<out>-eq28.svg/.png` (with the walk ranking also `<out>-walks.svg/.png`
@@ -243,8 +253,9 @@ fn write_table11(
     crate::plot::eq28_rates(
         &figure,
         &format!(
-            "{}: eq. 28 rate per method, best {FIGURE_TOP} readings",
-            sw.spec.name.as_deref().unwrap_or("sweep")
+            "{}: eq. 28 rate per method, {}",
+            sw.spec.name.as_deref().unwrap_or("sweep"),
+            shown(scores.len())
         ),
         &table11::rate_groups(&scores, FIGURE_TOP, rank),
     )?;
@@ -253,8 +264,9 @@ fn write_table11(
         crate::plot::rate_bars(
             &PathBuf::from(format!("{}-walks", out.display())),
             &format!(
-                "{}: walk rate per method, best {FIGURE_TOP} readings",
-                sw.spec.name.as_deref().unwrap_or("sweep")
+                "{}: walk rate per method, {}",
+                sw.spec.name.as_deref().unwrap_or("sweep"),
+                shown(scores.len())
             ),
             &format!(
                 "fraction of runs whose final best walks (eq. 28, torso_x + S_max >= {} m; \

@@ -23,7 +23,12 @@ pub struct RateGroup {
 const BAR_H: u32 = 9;
 /// The x axis runs past 1 so that the legend sits right of every bar.
 const X_MAX: f64 = 1.3;
-const WIDTH: u32 = 980;
+/// The width of the bars' area and the axes; the group labels' area is
+/// added to it ([`label_area`]).
+const PLOT_W: u32 = 650;
+/// Width of one character of the 13-point group labels, generous for
+/// sans-serif, so a long reading name is not cut at the left edge.
+const LABEL_CHAR_W: u32 = 7;
 
 /// Write `<stem>.svg` and `<stem>.png`: one band per group, top to bottom,
 /// one horizontal bar per method (the colours follow the method's order,
@@ -61,9 +66,23 @@ fn methods(groups: &[RateGroup]) -> usize {
     groups.iter().map(|g| g.bars.len()).max().unwrap_or(0)
 }
 
+/// The width left of the axis for the group labels: the longest label's,
+/// at least the 330 px that short names always had.
+fn label_area(groups: &[RateGroup]) -> u32 {
+    let longest = groups
+        .iter()
+        .map(|g| g.label.chars().count())
+        .max()
+        .unwrap_or(0) as u32;
+    (longest * LABEL_CHAR_W + 30).max(330)
+}
+
 fn figure_size(groups: &[RateGroup]) -> (u32, u32) {
     let band = (methods(groups) as u32 + 1) * BAR_H;
-    (WIDTH, 150 + band * groups.len().max(1) as u32)
+    (
+        PLOT_W + label_area(groups),
+        150 + band * groups.len().max(1) as u32,
+    )
 }
 
 fn draw<DB: DrawingBackend>(
@@ -83,7 +102,7 @@ where
         .caption(title, ("sans-serif", 20))
         .margin(14)
         .x_label_area_size(40)
-        .y_label_area_size(330)
+        .y_label_area_size(label_area(groups))
         .build_cartesian_2d(0.0..X_MAX, rows..0.0f64)
         .map_err(err)?;
     chart
@@ -182,5 +201,24 @@ mod tests {
             assert!(svg.contains(text), "{text} missing");
         }
         assert!(std::fs::metadata(stem.with_extension("png")).unwrap().len() > 1000);
+    }
+
+    #[test]
+    fn a_long_reading_name_widens_the_label_area() {
+        let group = |label: &str| RateGroup {
+            label: label.into(),
+            bars: vec![("NEPSO".into(), 2, 20)],
+        };
+        let short = [group("base")];
+        // A confirmation's reading name as the walk figure shows it.
+        let long = [group(
+            "bounding_box-fixed0.05-per_particle-switch_eq17-k30 (20 seeds)",
+        )];
+        assert_eq!(label_area(&short), 330);
+        assert!(label_area(&long) >= 62 * LABEL_CHAR_W);
+        assert_eq!(
+            figure_size(&long).0 - figure_size(&short).0,
+            label_area(&long) - 330
+        );
     }
 }
