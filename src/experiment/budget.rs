@@ -23,6 +23,9 @@ pub const TABLE10_SWARM: usize = 50;
 pub const TABLE10_VARIANT3_SWARM: usize = 30;
 /// Table 10's "Max generation".
 pub const TABLE10_GENERATIONS: usize = 50;
+/// Table 10's sampling number K (NEPSO); the scenarios of the CPG search
+/// write it out (`k = 10`).
+pub const TABLE10_K: usize = 10;
 /// Our T_pre when a scenario leaves it out (the paper gives none; the
 /// biped's configuration owns it: docs/interpretations/biped.md).
 pub fn default_t_pre() -> f64 {

@@ -29,6 +29,9 @@ const PLOT_W: u32 = 650;
 /// Width of one character of the 13-point group labels, generous for
 /// sans-serif, so a long reading name is not cut at the left edge.
 const LABEL_CHAR_W: u32 = 7;
+/// The label area's least width: what every figure had before it grew
+/// with the labels, so short names draw as they always did.
+const MIN_LABEL_AREA: u32 = 330;
 
 /// Write `<stem>.svg` and `<stem>.png`: one band per group, top to bottom,
 /// one horizontal bar per method (the colours follow the method's order,
@@ -67,14 +70,14 @@ fn methods(groups: &[RateGroup]) -> usize {
 }
 
 /// The width left of the axis for the group labels: the longest label's,
-/// at least the 330 px that short names always had.
+/// at least [`MIN_LABEL_AREA`].
 fn label_area(groups: &[RateGroup]) -> u32 {
     let longest = groups
         .iter()
         .map(|g| g.label.chars().count())
         .max()
         .unwrap_or(0) as u32;
-    (longest * LABEL_CHAR_W + 30).max(330)
+    (longest * LABEL_CHAR_W + 30).max(MIN_LABEL_AREA)
 }
 
 fn figure_size(groups: &[RateGroup]) -> (u32, u32) {
@@ -214,11 +217,11 @@ mod tests {
         let long = [group(
             "bounding_box-fixed0.05-per_particle-switch_eq17-k30 (20 seeds)",
         )];
-        assert_eq!(label_area(&short), 330);
+        assert_eq!(label_area(&short), MIN_LABEL_AREA);
         assert!(label_area(&long) >= 62 * LABEL_CHAR_W);
         assert_eq!(
             figure_size(&long).0 - figure_size(&short).0,
-            label_area(&long) - 330
+            label_area(&long) - MIN_LABEL_AREA
         );
     }
 }

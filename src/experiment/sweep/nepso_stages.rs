@@ -21,6 +21,7 @@
 use super::folders::FolderReading;
 use super::spec::RankBy;
 use super::table11::{ranking, ReadingScore, TABLE69_FIT_MARK};
+use crate::experiment::budget::TABLE10_K;
 use crate::optim::options::{Bandwidth, EBest, NepsoRule, Sampling, WhenFull};
 use crate::optim::{Algorithm, SwarmOptions};
 use std::fmt::Write as _;
@@ -29,9 +30,7 @@ use std::fmt::Write as _;
 pub const STAGE2_TOP: usize = 8;
 /// How many readings of stages 1–2 get K = [`STAGE3_K`].
 pub const STAGE3_TOP: usize = 12;
-/// Table 10's K, the screen's until stage 3.
-pub const TABLE10_K: usize = 10;
-/// Stage 3's K (Table 10's is [`TABLE10_K`]).
+/// Stage 3's K (Table 10's is [`TABLE10_K`], the screen's until stage 3).
 pub const STAGE3_K: usize = 30;
 /// How many readings with a Tables 6–9 fit of at most
 /// [`TABLE69_FIT_MARK`] the confirmation takes.
