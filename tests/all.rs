@@ -11,6 +11,7 @@
 
 mod support;
 
+mod adoption_blocks;
 mod biped_animate;
 mod biped_batch;
 mod biped_cli;
