@@ -36,11 +36,12 @@ test: deps
 	$(T) slurm env NEPSO_BIN=target/ci/nepso bash scripts/slurm-smoke.sh
 	@echo "step times (s):" && cat target/step-times.txt
 
-# The venv: maturin, numpy, pytest from PyPI.
+# The venv: maturin, numpy, pytest and cma (pycma, pure Python: the test
+# of examples/python/pycma_biped.py) from PyPI.
 $(VENV)/.ready: python/pyproject.toml
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "maturin>=1.5,<2" numpy pytest
+	$(PY) -m pip install -q "maturin>=1.5,<2" numpy pytest cma
 	touch $@
 
 # Build the extension and install it into the venv (release; MATURIN_PROFILE=
