@@ -51,6 +51,7 @@ mod profiles;
 mod report_markdown;
 mod reproduce_report;
 mod sweep;
+mod sweep_adoption;
 mod sweep_share_jobs;
 mod sweep_walk_cli;
 mod table11_screen;

@@ -205,7 +205,17 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
             );
         }
     }
-    write_table11(sw, out, &readings, args)
+    match &sw.spec.adoption {
+        Some(spec) => crate::experiment::sweep::adoption::write_all(
+            sw,
+            spec,
+            &readings,
+            out,
+            args.threads,
+            !args.quiet,
+        ),
+        None => write_table11(sw, out, &readings, args),
+    }
 }
 
 /// How many readings the Table 11 figure shows.

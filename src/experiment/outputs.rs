@@ -383,6 +383,7 @@ pub fn search_panel(exp: &Experiment, records: &[RunRecord]) -> crate::plot::Pan
         title: search_panel_title(paper.is_some()),
         y_label: "best fitness (higher is better)".into(),
         series,
+        ..Default::default()
     }
 }
 

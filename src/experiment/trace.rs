@@ -278,6 +278,7 @@ pub fn figure(records: &[super::store::RunRecord], stem: &std::path::Path) -> an
             .map(|(i, m)| series(m, i, (*m).to_string(), get))
             .filter(|s| !s.quantiles.is_empty())
             .collect(),
+        ..Default::default()
     };
     let mut panels = vec![
         per_method("fraction of the evaluations in eq. 28", "fraction", &|t| {
@@ -312,6 +313,7 @@ pub fn figure(records: &[super::store::RunRecord], stem: &std::path::Path) -> an
                     t.ebest_to_nearest_entry
                 }),
             ],
+            ..Default::default()
         });
         panels.push(Panel {
             title: format!("{m}: e_best, estimated and true value"),
@@ -324,6 +326,7 @@ pub fn figure(records: &[super::store::RunRecord], stem: &std::path::Path) -> an
                     t.ebest_true
                 }),
             ],
+            ..Default::default()
         });
     }
     panels.retain(|p| !p.series.is_empty());

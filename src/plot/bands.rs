@@ -33,6 +33,8 @@ pub struct Panel {
     pub title: String,
     /// Its y axis label.
     pub y_label: String,
+    /// Its x axis label; empty: "generation".
+    pub x_label: String,
     /// Its series.
     pub series: Vec<BandSeries>,
 }
@@ -142,7 +144,11 @@ where
     chart
         .configure_mesh()
         .light_line_style(WHITE.mix(0.0))
-        .x_desc("generation")
+        .x_desc(if panel.x_label.is_empty() {
+            "generation"
+        } else {
+            panel.x_label.as_str()
+        })
         .y_desc(panel.y_label.as_str())
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| super::tick_label(*y))

@@ -29,6 +29,7 @@
 //! [`report`] computes the fit, the claims and the paired statistics and
 //! writes the CSVs.
 
+pub mod adoption;
 pub mod execute;
 pub mod expand;
 pub mod folders;
@@ -44,4 +45,4 @@ pub use folders::{
     estimate, folder_readings, run_folders, Estimate, FolderOptions, FolderOutcome, FolderReading,
     MethodRuns,
 };
-pub use spec::{Claim, RankBy, SweepMode, SweepSection};
+pub use spec::{AdoptionSpec, Claim, PriorReading, RankBy, SweepMode, SweepSection};

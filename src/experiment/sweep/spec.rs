@@ -135,6 +135,47 @@ pub struct SweepSection {
     /// fit appears as `table69_fit` beside each reading's robot score.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table69: Option<String>,
+    /// Folder sweeps: the adoption decision (docs/study-cpg.md, "Adoption
+    /// on block D"). With it, the score is the adoption's tables instead of
+    /// the screen's ([`super::adoption`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adoption: Option<AdoptionSpec>,
+}
+
+/// `[sweep.adoption]`: two candidate readings tested in a fixed sequence,
+/// the context rows beside them, and the earlier blocks the power is
+/// computed from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdoptionSpec {
+    /// The candidate tested first (a reading of this sweep).
+    pub first: String,
+    /// The candidate tested only if the first passes; its Tables 6–9 fit
+    /// decides whether it becomes the profile.
+    pub second: String,
+    /// The context rows' scenario (relative to the sweep file); its runs
+    /// are in its `experiment.name` folder beside this sweep's.
+    pub context: String,
+    /// The folder, beside this sweep's, of `examples/python/pycma_biped.py`
+    /// (`runs.csv`, `curves.csv`).
+    pub pycma: String,
+    /// The earlier block whose reading gives NEPSO's eq. 28 rate for T1's
+    /// power and every method's final values for T2's.
+    pub prior: PriorReading,
+    /// More earlier blocks whose PSO eq. 28 counts are pooled with the
+    /// prior's for T1's power.
+    #[serde(default)]
+    pub pooled: Vec<PriorReading>,
+}
+
+/// A reading of an earlier folder sweep (its file relative to this one).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PriorReading {
+    /// The sweep file.
+    pub sweep: String,
+    /// The reading's name.
+    pub reading: String,
 }
 
 /// How a folder sweep's score table ranks its readings.

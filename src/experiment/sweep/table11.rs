@@ -394,6 +394,17 @@ pub fn score_reading(r: &FolderReading, replay: bool) -> Result<Option<ReadingSc
 /// (the median with its interquartile band, the best run dashed, the
 /// paper's value marked).
 pub fn reading_figure(r: &FolderReading, stem: &std::path::Path) -> Result<()> {
+    let (panel, seeds) = reading_panel(r)?;
+    crate::plot::bands(
+        stem,
+        &format!("`{}`: Fig. 17 ({seeds} seeds)", r.spec.name),
+        &[panel],
+        1,
+    )
+}
+
+/// The panel of [`reading_figure`], and how many seeds it shows.
+pub fn reading_panel(r: &FolderReading) -> Result<(crate::plot::Panel, usize)> {
     use crate::experiment::outputs::{band_series, search_panel_title};
     let (records, runs) = finished_runs(r)?;
     let direction = r.exp.problem.as_problem().direction();
@@ -412,13 +423,9 @@ pub fn reading_figure(r: &FolderReading, stem: &std::path::Path) -> Result<()> {
         title: search_panel_title(!r.paper.is_empty()),
         y_label: "best fitness (higher is better)".into(),
         series,
+        ..Default::default()
     };
-    crate::plot::bands(
-        stem,
-        &format!("`{}`: Fig. 17 ({} seeds)", r.spec.name, runs.len()),
-        &[panel],
-        1,
-    )
+    Ok((panel, runs.len()))
 }
 
 fn num(v: f64) -> String {

@@ -61,6 +61,20 @@ pub fn carries_over(key: &str) -> bool {
     }
 }
 
+/// The fit sweep's score of one reading: its name, fit and claims.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitRow {
+    /// The reading's name (`base` is the fit sweep's own bases unchanged).
+    pub reading: String,
+    /// The numerical study's fit.
+    pub fit: f64,
+    /// How many printed values entered it.
+    pub n_fit: usize,
+    /// Per claim of the fit sweep: (its name, its kind is `best`, whether
+    /// it holds, its largest paired two-sided Wilcoxon p; NaN if none).
+    pub claims: Vec<(String, bool, bool, f64)>,
+}
+
 /// Run the fit sweep of `sweep` for `readings` (in memory, seconds to
 /// minutes), write its tables as `<out>-table69/` (`readings.csv`,
 /// `sweep.csv`), and return each reading's fit by name. `None` without
@@ -72,6 +86,19 @@ pub fn fits(
     threads: Option<usize>,
     progress: bool,
 ) -> Result<Option<BTreeMap<String, f64>>> {
+    Ok(fit_rows(sweep, readings, out, threads, progress)?
+        .map(|rows| rows.into_iter().map(|r| (r.reading, r.fit)).collect()))
+}
+
+/// [`fits`] with each reading's claims, in the fit sweep's order (`base`
+/// first).
+pub fn fit_rows(
+    sweep: &Sweep,
+    readings: &[FolderReading],
+    out: &Path,
+    threads: Option<usize>,
+    progress: bool,
+) -> Result<Option<Vec<FitRow>>> {
     let Some(fit) = fit_sweep(sweep, readings)? else {
         return Ok(None);
     };
@@ -98,7 +125,21 @@ pub fn fits(
     Ok(Some(
         scores
             .iter()
-            .map(|s| (res.readings[s.reading].name.clone(), s.fit))
+            .map(|s| FitRow {
+                reading: res.readings[s.reading].name.clone(),
+                fit: s.fit,
+                n_fit: s.n_fit,
+                claims: fit
+                    .spec
+                    .claims
+                    .iter()
+                    .zip(&s.claims)
+                    .map(|(c, &(holds, p))| {
+                        let best = matches!(c, super::spec::Claim::Best { .. });
+                        (c.name().to_string(), best, holds, p)
+                    })
+                    .collect(),
+            })
             .collect(),
     ))
 }
