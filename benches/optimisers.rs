@@ -362,7 +362,7 @@ fn runs_here(copy: nepso::simd::VectorCopy) -> bool {
 /// Readings per second of `nepso sweep` on a small sweep of the four table
 /// scenarios (wall time, all cores; distinct jobs are what costs).
 fn sweep_throughput() {
-    use nepso::experiment::sweep::{run_sweep, Sweep, SweepOptions};
+    use nepso::study::sweep::{run_sweep, Sweep, SweepOptions};
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = format!(
         "[sweep]\nseed = 1\nruns = 20\nalgorithms = [\"canonical\", \"variant1\", \"variant2\", \"variant3\", \"nepso\"]\n[sweep.bases]\nrosenbrock = \"{0}/scenarios/table6-rosenbrock.toml\"\nsphere = \"{0}/scenarios/table7-sphere.toml\"\ngriewank = \"{0}/scenarios/table8-griewank.toml\"\nrastrigin = \"{0}/scenarios/table9-rastrigin.toml\"\n[sweep.axes]\n\"interpretation.update\" = [\"synchronous\", \"asynchronous\"]\n\"interpretation.velocity_clamp\" = [0.2, 0.5, 1.0, \"none\"]\n\"interpretation.when_full\" = [\"keep_eq18\", \"switch_eq17\"]\n\"methods.variant1.alpha\" = [1.66, 0.66]\n",

@@ -20,8 +20,9 @@
 //!    `biped` (the 10-DOF biped of Table 1, PD control, the two-stage
 //!    fitness).
 //! 3. **the experiments**, feature `cli` (the default): `plot`,
-//!    `experiment` (scenario files, seeded runs, checkpoints, CSV outputs,
-//!    sweeps), `report` and `cli`.
+//!    `experiment` (scenario files, seeded runs, checkpoints, CSV outputs),
+//!    `study` (the interpretation studies: sweeps and their scores),
+//!    `report` and `cli`.
 //!
 //! Every place where the paper is ambiguous is a named interpretation; see
 //! `docs/INTERPRETATIONS.md`.
@@ -52,3 +53,5 @@ pub mod experiment;
 pub mod plot;
 #[cfg(feature = "cli")]
 pub mod report;
+#[cfg(feature = "cli")]
+pub mod study;

@@ -8,9 +8,9 @@
 //! boxes the blocks' problems have.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use nepso::experiment::sweep::Sweep;
 use nepso::experiment::{Experiment, LoadedScenario};
 use nepso::seed::{init_seed, run_seed};
+use nepso::study::sweep::Sweep;
 use std::collections::{BTreeSet, HashSet};
 use std::path::{Path, PathBuf};
 

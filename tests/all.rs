@@ -30,6 +30,7 @@ mod experiment_merge_timing;
 mod experiment_robust_columns;
 mod experiment_runner;
 mod experiment_walks;
+mod formats;
 mod layering;
 mod limits_entry_points;
 mod ode_crash;

@@ -2,7 +2,7 @@
 //! sweep table, each row has the random and Table 12 columns, and the
 //! measurements are deterministic.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
-use nepso::experiment::cpg_study::{self, StudyOptions};
+use nepso::study::cpg_study::{self, StudyOptions};
 
 const TINY: &str = r#"
 [experiment]

@@ -4,8 +4,9 @@
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use crate::support::tiny::BIPED;
-use nepso::experiment::robust_columns::{add_robustness_columns, holds_robustness_of};
+use nepso::experiment::best_params::holds_robustness_of;
 use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions, RunOutcome};
+use nepso::study::robust_columns::add_robustness_columns;
 use std::path::Path;
 
 fn run(scenario: &Path, out: &Path, resume: bool) {

@@ -5,8 +5,9 @@
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use crate::support::tiny::BIPED;
-use nepso::experiment::walks::{folder_walks, walks_markdown};
 use nepso::experiment::{self, Experiment, LoadedScenario, RunOptions};
+use nepso::report::walks::walks_markdown;
+use nepso::study::walks::folder_walks;
 
 #[test]
 fn walks_follow_the_records_and_missing_ones_are_named() {

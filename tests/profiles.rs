@@ -16,10 +16,10 @@
 //! A hand edit of a profile that drifts from the study fails here.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use nepso::experiment::sweep::Sweep;
 use nepso::experiment::LoadedScenario;
 use nepso::optim::options::{BoundHandling, UpdateOrder};
 use nepso::optim::{Algorithm, Profile};
+use nepso::study::sweep::Sweep;
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {

@@ -3,12 +3,12 @@
 //! hand-made result, and a golden tiny sweep (1 and 2 threads).
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use nepso::experiment::sweep::report::{self, fit_score};
-use nepso::experiment::sweep::{run_sweep, BaseInfo, Sweep, SweepOptions, SweepResults};
 use nepso::experiment::{Experiment, LoadedScenario};
 use nepso::optim::config::{effective_options, Algorithm};
 use nepso::optim::options::{Bandwidth, EBest, Sampling, Topology, WhenFull};
 use nepso::optim::Direction;
+use nepso::study::sweep::score::{self, fit_score};
+use nepso::study::sweep::{run_sweep, BaseInfo, Sweep, SweepOptions, SweepResults};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -125,7 +125,7 @@ fn dropped_options_change_no_run() {
         edit(&mut l.scenario.interpretation);
         let exp = Experiment::build(l).unwrap();
         (0..2)
-            .map(|r| nepso::experiment::sweep::run_one(&exp, 0, r))
+            .map(|r| nepso::study::sweep::run_one(&exp, 0, r))
             .collect::<Vec<f64>>()
     };
     let edits: [&dyn Fn(&mut nepso::optim::SwarmOptions); 4] = [
@@ -188,7 +188,7 @@ fn scores_on_a_hand_made_result() {
         runs_executed: 4,
         seconds: 1.0,
     };
-    let sc = report::score(&res, &s.spec).unwrap();
+    let sc = score::score(&res, &s.spec).unwrap();
     // log10 ratios 0 and 1: sqrt((0 + 1) / 2).
     assert!((sc[0].fit - fit_score(&[(2.0, 2.0), (1.0, 0.1)])).abs() < 1e-15);
     assert!((sc[0].fit - 0.5f64.sqrt()).abs() < 1e-15);
@@ -196,7 +196,7 @@ fn scores_on_a_hand_made_result() {
     // N (mean 1) beats C (mean 2); C (2) does not solve under 1.5.
     assert!(sc[0].claims[0].0);
     assert!(!sc[0].claims[1].0);
-    let csv = report::sweep_csv(&res, &s.spec, &sc);
+    let csv = score::sweep_csv(&res, &s.spec, &sc);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 3);
     // N minus C, pair by pair: -1, -1 (mean -1, se 0).
@@ -218,10 +218,10 @@ fn run_golden(threads: usize) -> (String, String) {
         },
     )
     .unwrap();
-    let sc = report::score(&res, &s.spec).unwrap();
+    let sc = score::score(&res, &s.spec).unwrap();
     (
-        report::sweep_csv(&res, &s.spec, &sc),
-        report::readings_csv(&res, &s.spec, &sc),
+        score::sweep_csv(&res, &s.spec, &sc),
+        score::readings_csv(&res, &s.spec, &sc),
     )
 }
 
@@ -293,7 +293,7 @@ fn interrupted_sweep_continues_from_its_progress_file() {
     assert!(file.exists());
     let res = run_sweep(&s, &opts(None)).unwrap();
     assert!(!file.exists(), "removed once the sweep is whole");
-    let sc = report::score(&res, &s.spec).unwrap();
-    assert_eq!(report::sweep_csv(&res, &s.spec, &sc), whole.0);
-    assert_eq!(report::readings_csv(&res, &s.spec, &sc), whole.1);
+    let sc = score::score(&res, &s.spec).unwrap();
+    assert_eq!(score::sweep_csv(&res, &s.spec, &sc), whole.0);
+    assert_eq!(score::readings_csv(&res, &s.spec, &sc), whole.1);
 }

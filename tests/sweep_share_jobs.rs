@@ -6,8 +6,8 @@
 //! option runs every method; a reading with no job of its own is refused.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use nepso::experiment::sweep::folders::FolderReading;
-use nepso::experiment::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};
+use nepso::study::sweep::folders::FolderReading;
+use nepso::study::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};
 use std::path::Path;
 
 fn scenario(share: bool, extra_cases: &str) -> String {

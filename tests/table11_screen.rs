@@ -5,9 +5,9 @@
 //! block shares no seed with the screen's.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use nepso::experiment::sweep::folders::FolderReading;
-use nepso::experiment::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};
 use nepso::experiment::{self, RunOptions};
+use nepso::study::sweep::folders::FolderReading;
+use nepso::study::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
@@ -124,7 +124,7 @@ fn screen(dir: &Path, threads: usize) -> (Sweep, Vec<table11::ReadingScore>, Str
         .iter()
         .map(|r| table11::score_reading(r, true).unwrap().unwrap())
         .collect();
-    let csv = table11::table_csv(&scores, nepso::experiment::sweep::RankBy::Table11Shape);
+    let csv = table11::table_csv(&scores, nepso::study::sweep::RankBy::Table11Shape);
     (sw, scores, csv)
 }
 
@@ -136,7 +136,7 @@ fn assert_scores_follow_the_curves(tmp: &Path, sw: &Sweep, scores: &[table11::Re
         assert_eq!(s.seeds(), 2);
         assert_eq!(s.profile, "literal");
         // The folder is `nepso run` of the reading's scenario.
-        let dir = nepso::experiment::sweep::folders::reading_dir(&out, &r.name);
+        let dir = nepso::study::sweep::folders::reading_dir(&out, &r.name);
         let direct = tmp.join(format!("direct-{}", r.name));
         let exp = nepso::experiment::Experiment::build(sw.instantiate(r, 0).unwrap()).unwrap();
         experiment::run(

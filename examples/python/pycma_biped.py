@@ -50,7 +50,8 @@ rename), floats as Python's repr (they read back to the same bits):
   (torso_x and s_max empty when the episode had no measurements);
 * curves.csv: run,generation,evaluations,best_fitness (best so far after
   each generation 1..G);
-* best-params.csv: run and the 26 parameter names, each run's best;
+* run-bests.csv: run and the 26 parameter names, each run's best (not the
+  per-method best-params.csv of a `nepso run` folder);
 * environment.txt: the versions of python, numpy, cma and nepso;
 * runs/run-XX.json: a finished run's record (the CSVs are regenerated
   from all of them at every end, sorted by run);
@@ -361,7 +362,7 @@ class Study:
             )
             curves += [f"{rec['run']},{g},{e},{fmt(v)}" for g, e, v in rec["curve"]]
             params.append(f"{rec['run']}," + ",".join(fmt(b["params"][n]) for n in self.names))
-        for name, lines in [("runs.csv", rows), ("curves.csv", curves), ("best-params.csv", params)]:
+        for name, lines in [("runs.csv", rows), ("curves.csv", curves), ("run-bests.csv", params)]:
             write_atomic(self.out / name, "\n".join(lines) + "\n")
         env = "".join(f"{k} {v}\n" for k, v in versions().items())
         write_atomic(self.out / "environment.txt", env)
@@ -453,7 +454,7 @@ def main():
             file=sys.stderr,
         )
         return 130
-    study.say(f"{n} runs in {study.out}/runs.csv, curves.csv, best-params.csv")
+    study.say(f"{n} runs in {study.out}/runs.csv, curves.csv, run-bests.csv")
     return 0
 
 

@@ -32,7 +32,7 @@ else:  # pragma: no cover
 SCRIPT = ROOT / "examples" / "python" / "pycma_biped.py"
 SCENARIO = ROOT / "scenarios" / "cpg-study" / "adoption-context.toml"
 GENERATIONS, POPSIZE = 3, 13
-CSVS = ["runs.csv", "curves.csv", "best-params.csv"]
+CSVS = ["runs.csv", "curves.csv", "run-bests.csv"]
 
 
 @pytest.fixture(scope="module")
@@ -77,12 +77,12 @@ def test_files_columns_and_seeds(scenario, whole):
     config = tomllib.loads(scenario.read_text())["biped"]
     names = biped.parameter_names(config)
     assert sorted(p.name for p in whole.iterdir()) == [
-        "best-params.csv", "checkpoints", "curves.csv", "environment.txt", "runs", "runs.csv"]
+        "checkpoints", "curves.csv", "environment.txt", "run-bests.csv", "runs", "runs.csv"]
     assert list((whole / "checkpoints").iterdir()) == []
     assert sorted(p.name for p in (whole / "runs").iterdir()) == ["run-00.json", "run-01.json"]
     assert (whole / "runs.csv").read_text().splitlines()[0] == "run,seed,pycma_seed,evaluations,final,tag,torso_x,s_max"
     assert (whole / "curves.csv").read_text().splitlines()[0] == "run,generation,evaluations,best_fitness"
-    assert (whole / "best-params.csv").read_text().splitlines()[0] == "run," + ",".join(names)
+    assert (whole / "run-bests.csv").read_text().splitlines()[0] == "run," + ",".join(names)
     env = (whole / "environment.txt").read_text()
     assert [line.split()[0] for line in env.splitlines()] == ["python", "numpy", "cma", "nepso"]
 
@@ -107,7 +107,7 @@ def test_best_params_round_trip(scenario, whole):
     names = biped.parameter_names(config)
     lo_hi = dict(zip(names, biped.parameter_bounds(config)))
     runs = {r["run"]: r for r in rows(whole / "runs.csv")}
-    for p in rows(whole / "best-params.csv"):
+    for p in rows(whole / "run-bests.csv"):
         params = {n: float(p[n]) for n in names}
         assert all(lo_hi[n][0] <= v <= lo_hi[n][1] for n, v in params.items())
         got = biped.evaluate(params, config)

@@ -1,7 +1,7 @@
 //! `nepso cpg-study SCENARIO`: the robot-readings study
-//! ([`crate::experiment::cpg_study`]).
+//! ([`crate::study::cpg_study`]).
 
-use crate::experiment::cpg_study::{self, StudyOptions};
+use crate::study::cpg_study::{self, StudyOptions};
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use std::time::Instant;

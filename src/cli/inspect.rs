@@ -1,8 +1,10 @@
 //! `nepso scenarios` (list) and `nepso check` (validate only).
 
+use crate::experiment::scenario::toml_files;
 use crate::experiment::{Experiment, LoadedScenario};
+use crate::study::sweep::{is_sweep_file, Sweep};
 use anyhow::Result;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `nepso check`.
 #[derive(Debug, Clone, clap::Args)]
@@ -20,43 +22,12 @@ pub struct ScenariosArgs {
     pub dir: PathBuf,
 }
 
-/// The `*.toml` files of `dir` (sorted), not recursive.
-pub fn toml_files(dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| anyhow::anyhow!("reading {}: {e}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-        .collect();
-    v.sort();
-    Ok(v)
-}
-
-fn describe(loaded: &LoadedScenario) -> String {
-    let s = &loaded.scenario;
-    let problem = match &s.problem.function {
-        Some(f) => format!("{f} {}-D", s.problem.dimension.unwrap_or(0)),
-        None => "biped CPG search".to_string(),
-    };
-    let methods: Vec<&str> = s.methods.iter().map(|m| m.name.as_str()).collect();
-    format!(
-        "{}: {problem}, {} runs x [{}]{}",
-        s.experiment.name,
-        s.experiment.runs,
-        methods.join(", "),
-        s.experiment
-            .description
-            .as_ref()
-            .map(|d| format!("\n    {d}"))
-            .unwrap_or_default()
-    )
-}
-
 /// Run `nepso check`.
 pub fn check(args: &CheckArgs) -> Result<()> {
     let mut bad = 0;
     for p in &args.scenarios {
-        if is_sweep(p) {
-            match check_sweep(p) {
+        if is_sweep_file(p) {
+            match Sweep::load(p).and_then(|s| s.check()) {
                 Ok(d) => println!("ok   {}  {d}", p.display()),
                 Err(e) => {
                     bad += 1;
@@ -66,7 +37,7 @@ pub fn check(args: &CheckArgs) -> Result<()> {
             continue;
         }
         match LoadedScenario::load(p).and_then(|l| {
-            let d = describe(&l);
+            let d = l.describe();
             Experiment::build(l).map(|_| d)
         }) {
             Ok(d) => println!("ok   {}  {d}", p.display()),
@@ -82,36 +53,6 @@ pub fn check(args: &CheckArgs) -> Result<()> {
     Ok(())
 }
 
-/// Whether a file has a top-level `[sweep]` table.
-fn is_sweep(p: &Path) -> bool {
-    std::fs::read_to_string(p)
-        .ok()
-        .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
-        .is_some_and(|t| t.contains_key("sweep"))
-}
-
-/// Expand a sweep and build every reading on every base.
-fn check_sweep(p: &Path) -> Result<String, crate::experiment::ScenarioError> {
-    let sweep = crate::experiment::sweep::Sweep::load(p)?;
-    let readings = sweep.readings()?;
-    for r in &readings {
-        for b in 0..sweep.bases.len() {
-            Experiment::build(sweep.instantiate(r, b)?)?;
-        }
-    }
-    Ok(format!(
-        "sweep: {} readings x {} base(s) [{}]",
-        readings.len(),
-        sweep.bases.len(),
-        sweep
-            .bases
-            .iter()
-            .map(|b| b.label.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    ))
-}
-
 /// Run `nepso scenarios`.
 pub fn scenarios(args: &ScenariosArgs) -> Result<()> {
     let mut dirs = vec![args.dir.clone()];
@@ -121,9 +62,11 @@ pub fn scenarios(args: &ScenariosArgs) -> Result<()> {
     }
     for dir in dirs {
         println!("{}/", dir.display());
-        for p in toml_files(&dir)? {
+        let files =
+            toml_files(&dir).map_err(|e| anyhow::anyhow!("reading {}: {e}", dir.display()))?;
+        for p in files {
             match LoadedScenario::load(&p) {
-                Ok(l) => println!("  {}  {}", p.display(), describe(&l)),
+                Ok(l) => println!("  {}  {}", p.display(), l.describe()),
                 Err(e) => println!("  {}  INVALID: {e}", p.display()),
             }
         }

@@ -1,7 +1,7 @@
 //! `nepso robustness DIR...`: add the robustness columns to the
 //! `best-params.csv` of CPG search folders.
 
-use crate::experiment::robust_columns;
+use crate::study::robust_columns;
 use anyhow::Result;
 use std::path::PathBuf;
 

@@ -71,16 +71,11 @@ pub struct RunFlags {
     pub no_timing: bool,
 }
 
-/// The default output folder of a scenario.
-pub fn default_out(loaded: &LoadedScenario) -> PathBuf {
-    Path::new("results").join(&loaded.scenario.experiment.name)
-}
-
 /// Run `nepso run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     experiment::install_interrupt_handler();
     let loaded = LoadedScenario::load(&args.scenario)?;
-    let out = args.out.clone().unwrap_or_else(|| default_out(&loaded));
+    let out = args.out.clone().unwrap_or_else(|| loaded.default_out());
     let exp = Experiment::build(loaded)?;
     let opts = RunOptions {
         out,

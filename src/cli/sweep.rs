@@ -2,7 +2,7 @@
 //! parallel, scored against the paper; optionally only the best readings of
 //! an earlier sweep, on a fresh seed block (the confirmation).
 
-use crate::experiment::sweep::{report, run_sweep, Sweep, SweepOptions};
+use crate::study::sweep::{run_sweep, score, Sweep, SweepOptions};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -49,7 +49,7 @@ pub struct SweepArgs {
     /// (`rank_by = "walk_shape"`): stage 2, the other bandwidths of the best
     /// readings; then stage 3, a larger K for the best of stages 1–2; after
     /// stage 3, the confirmation's readings, which also need the Tables 6–9
-    /// fits (`nepso::experiment::sweep::nepso_stages`).
+    /// fits (`nepso::study::sweep::nepso_stages`).
     #[arg(long)]
     pub next_stage: bool,
     /// Folder sweeps: print what is left and how long it should take
@@ -110,17 +110,14 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         ..Default::default()
     };
     let res = run_sweep(&sw, &opts)?;
-    let scores = report::score(&res, &sw.spec)?;
+    let scores = score::score(&res, &sw.spec)?;
     let write = |file: &str, text: String| -> Result<()> {
         let p = out.join(file);
         std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))
     };
-    write("sweep.csv", report::sweep_csv(&res, &sw.spec, &scores))?;
-    write(
-        "readings.csv",
-        report::readings_csv(&res, &sw.spec, &scores),
-    )?;
-    write("sensitivity.csv", report::sensitivity_csv(&res, &scores))?;
+    write("sweep.csv", score::sweep_csv(&res, &sw.spec, &scores))?;
+    write("readings.csv", score::readings_csv(&res, &sw.spec, &scores))?;
+    write("sensitivity.csv", score::sensitivity_csv(&res, &scores))?;
     std::fs::copy(&args.sweep, out.join("sweep.toml"))
         .with_context(|| format!("copying {}", args.sweep.display()))?;
     let rate = res.readings.len() as f64 / res.seconds.max(1e-9);
@@ -134,7 +131,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         res.runs_executed as f64 / res.seconds.max(1e-9),
         out.display()
     );
-    let order = report::ranking(&scores);
+    let order = score::ranking(&scores);
     for &ri in order.iter().take(5) {
         eprintln!(
             "  fit {:.3}  claims {}/{}  {}",
@@ -150,16 +147,16 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
 /// `nepso sweep` of a sweep with `folders = true`: every reading a scenario
 /// folder under `OUT/readings/`, round by round; then the score table.
 fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepArgs) -> Result<()> {
-    use crate::experiment::sweep::{folder_readings, run_folders, FolderOptions};
+    use crate::study::sweep::{folder_readings, run_folders, FolderOptions};
     let readings = folder_readings(sw, out, only.as_deref())?;
     if args.estimate {
-        println!("{}", crate::experiment::sweep::estimate(&readings)?);
+        println!("{}", crate::study::sweep::estimate(&readings)?);
         return Ok(());
     }
     if args.next_stage {
-        use crate::experiment::sweep::table11;
+        use crate::study::sweep::table11;
         // The walk score needs every run's final best replayed.
-        let walk = sw.spec.rank_by == crate::experiment::sweep::RankBy::WalkShape;
+        let walk = sw.spec.rank_by == crate::study::sweep::RankBy::WalkShape;
         let mut scores = Vec::new();
         for r in &readings {
             if let Some(s) = table11::score_reading(r, walk)? {
@@ -167,8 +164,8 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
             }
         }
         match sw.spec.rank_by {
-            crate::experiment::sweep::RankBy::WalkShape => {
-                use crate::experiment::sweep::{nepso_stages, table69};
+            crate::study::sweep::RankBy::WalkShape => {
+                use crate::study::sweep::{nepso_stages, table69};
                 // After the last stage the confirmation's cases are chosen
                 // by the Tables 6–9 fit too (the same fits as the table's).
                 if nepso_stages::last_stage_is_in(&readings) {
@@ -179,7 +176,7 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
                 }
                 print!("{}", nepso_stages::next_stage(&readings, &scores))
             }
-            crate::experiment::sweep::RankBy::Table11Shape => {
+            crate::study::sweep::RankBy::Table11Shape => {
                 print!("{}", table11::next_stage_cases(&readings, &scores, 10, 5))
             }
         }
@@ -206,7 +203,7 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
         }
     }
     match &sw.spec.adoption {
-        Some(spec) => crate::experiment::sweep::adoption::write_all(
+        Some(spec) => crate::study::sweep::adoption::write_all(
             sw,
             spec,
             &readings,
@@ -238,10 +235,10 @@ fn shown(readings: usize) -> String {
 fn write_table11(
     sw: &Sweep,
     out: &Path,
-    readings: &[crate::experiment::sweep::FolderReading],
+    readings: &[crate::study::sweep::FolderReading],
     args: &SweepArgs,
 ) -> Result<()> {
-    use crate::experiment::sweep::{table11, table69};
+    use crate::study::sweep::{table11, table69};
     let mut scores = Vec::new();
     for r in readings {
         if let Some(s) = table11::score_reading(r, true)? {
@@ -269,7 +266,7 @@ fn write_table11(
         ),
         &table11::rate_groups(&scores, FIGURE_TOP, rank),
     )?;
-    if rank == crate::experiment::sweep::RankBy::WalkShape {
+    if rank == crate::study::sweep::RankBy::WalkShape {
         // The walk counts that rank the readings, drawn like eq. 28's.
         crate::plot::rate_bars(
             &PathBuf::from(format!("{}-walks", out.display())),
@@ -305,7 +302,7 @@ fn write_table11(
             table11::reading_figure(r, &stem)?;
         }
     }
-    print!("{}", table11::table_markdown(&scores, rank));
+    print!("{}", crate::report::table11::table_markdown(&scores, rank));
     eprintln!(
         "{} of {} readings have finished runs -> {}, {} and {}.svg/.png",
         scores.len(),

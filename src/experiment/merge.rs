@@ -1,10 +1,11 @@
 //! `nepso merge`: join the run records of slices (`--runs`, `--shard`) into
 //! the files one whole run writes.
 
-use super::outputs::{self, Summary};
+use super::outputs;
 use super::scenario::LoadedScenario;
 use super::setup::Experiment;
 use super::store::{self, OutDir};
+use super::summary::Summary;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 

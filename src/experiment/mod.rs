@@ -15,26 +15,26 @@
 //! The one exception is the wall-clock `mean_time_us` (empty with
 //! `--no-timing`).
 
+pub mod best_params;
 pub mod budget;
-pub mod cpg_study;
+pub mod csv_text;
+pub mod curves;
 pub mod job;
 pub mod limits;
 pub mod merge;
 pub mod outputs;
 pub mod progress;
-pub mod robust_columns;
 pub mod runner;
 pub mod scenario;
 pub mod seeding;
 pub mod setup;
 pub mod store;
-pub mod sweep;
+pub mod summary;
 pub mod trace;
-pub mod walks;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;
-pub use outputs::{Summary, SummaryRow};
 pub use runner::{install_interrupt_handler, run, stop_requested, RunOptions, RunOutcome};
 pub use scenario::{LoadedScenario, Scenario, ScenarioError, Seeding};
 pub use setup::{Experiment, ProblemInstance};
+pub use summary::{Summary, SummaryRow};

@@ -4,54 +4,16 @@
 //! (methods as in the scenario, then runs), so the bytes do not depend on
 //! how many threads or machines produced the records.
 
+use super::best_params::{self, BestParams};
+use super::curves;
 use super::setup::Experiment;
 use super::store::{self, CurveRow, OutDir, RunRecord};
+use super::summary::{self, Summary, SummaryRow};
 use crate::biped::{BipedProblem, Trajectory};
 use crate::optim::Direction;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// One method's line of `summary.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SummaryRow {
-    /// Method label.
-    pub method: String,
-    /// Number of runs.
-    pub runs: usize,
-    /// Mean of the runs' final best values.
-    pub mean_best: f64,
-    /// Sample standard deviation (n - 1); `None` for a single run.
-    pub std_best: Option<f64>,
-    /// Median.
-    pub median_best: f64,
-    /// Smallest.
-    pub min_best: f64,
-    /// Largest.
-    pub max_best: f64,
-    /// Mean wall-clock time per run (µs), when timing is on.
-    pub mean_time_us: Option<f64>,
-    /// The paper's value, when the scenario gives one.
-    pub paper_value: Option<f64>,
-    /// The paper's time per run (µs), when given.
-    pub paper_time_us: Option<f64>,
-}
-
-/// The summary of a scenario.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Summary {
-    /// Scenario name.
-    pub name: String,
-    /// Where the paper's values come from.
-    pub paper_source: Option<String>,
-    /// Whether lower or higher values are better.
-    pub direction: Direction,
-    /// One row per method.
-    pub rows: Vec<SummaryRow>,
-    /// The scenario's budget against the paper's, when it is not the
-    /// paper's ([`super::budget::budget_line`]).
-    pub budget: Option<String>,
-}
 
 /// The records of every job of `exp` in `out`, in output order. Errors if
 /// one is missing or belongs to another scenario.
@@ -90,11 +52,14 @@ pub fn write_all(
 ) -> Result<Summary> {
     let biped = exp.problem.biped();
     store::write_atomic(
-        &dir.join("curves.csv"),
-        curves_csv(records, biped.is_some()).as_bytes(),
+        &dir.join(curves::FILE),
+        curves::curves_csv(records, biped.is_some()).as_bytes(),
     )?;
     let summary = summarise(exp, records, timing);
-    store::write_atomic(&dir.join("summary.csv"), summary_csv(&summary).as_bytes())?;
+    store::write_atomic(
+        &dir.join(summary::FILE),
+        summary::summary_csv(&summary).as_bytes(),
+    )?;
     let series = mean_curves(exp, records);
     let direction = exp.problem.as_problem().direction();
     let title = match &exp.scenario().paper {
@@ -124,10 +89,10 @@ pub fn write_all(
     .context("drawing the convergence figure")?;
     if let Some(b) = biped {
         let best = best_per_method(exp, records, direction);
-        let text = best_params_csv(&b.parameter_names(), &best);
-        let path = dir.join("best-params.csv");
+        let text = BestParams::from_records(&b.parameter_names(), &best).to_csv();
+        let path = dir.join(best_params::FILE);
         // A resume of a finished search keeps `nepso robustness`'s columns.
-        if !super::robust_columns::holds_robustness_of(&path, &text) {
+        if !best_params::holds_robustness_of(&path, &text) {
             store::write_atomic(&path, text.as_bytes())?;
         }
         let gaits = dir.join("gaits");
@@ -172,43 +137,6 @@ pub fn slug(name: &str) -> String {
     s.trim_matches('-').to_string()
 }
 
-/// A CSV field: quoted when it holds a comma, a quote or a newline.
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
-}
-
-/// `curves.csv`: one row per (method, run, generation), best so far.
-pub fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
-    let mut s = String::from("method,run,generation,evaluations,best_fitness");
-    s.push_str(if with_branch { ",branch\n" } else { "\n" });
-    for r in records {
-        let m = csv_field(&r.method);
-        for row in &r.curve {
-            // `{}` of f64 is the shortest string that parses back to the same
-            // value: byte-stable and lossless.
-            let _ = write!(
-                s,
-                "{m},{},{},{},{}",
-                r.run, row.generation, row.evaluations, row.best_fitness
-            );
-            if with_branch {
-                s.push(',');
-                s.push_str(&csv_field(row.branch.as_deref().unwrap_or("")));
-            }
-            s.push('\n');
-        }
-    }
-    s
-}
-
 fn final_best(r: &RunRecord) -> f64 {
     r.curve.last().map(|c| c.best_fitness).unwrap_or(f64::NAN)
 }
@@ -248,37 +176,6 @@ pub fn summarise(exp: &Experiment, records: &[RunRecord], timing: bool) -> Summa
         rows,
         budget: super::budget::budget_line(exp.scenario()),
     }
-}
-
-/// `summary.csv`.
-pub fn summary_csv(summary: &Summary) -> String {
-    let with_paper = summary.paper_source.is_some();
-    let mut s =
-        String::from("method,runs,mean_best,std_best,median_best,min_best,max_best,mean_time_us");
-    s.push_str(if with_paper {
-        ",paper_value,paper_time_us\n"
-    } else {
-        "\n"
-    });
-    for r in &summary.rows {
-        let _ = write!(
-            s,
-            "{},{},{},{},{},{},{},{}",
-            csv_field(&r.method),
-            r.runs,
-            r.mean_best,
-            opt(r.std_best),
-            r.median_best,
-            r.min_best,
-            r.max_best,
-            opt(r.mean_time_us)
-        );
-        if with_paper {
-            let _ = write!(s, ",{},{}", opt(r.paper_value), opt(r.paper_time_us));
-        }
-        s.push('\n');
-    }
-    s
 }
 
 /// Mean best-so-far per generation over the runs of each method.
@@ -406,32 +303,6 @@ fn best_per_method<'a>(
         .collect()
 }
 
-/// `best-params.csv`: per method, its best run's vector with names.
-fn best_params_csv(names: &[String], best: &[Option<&RunRecord>]) -> String {
-    let mut s = String::from("method,run,fitness,branch");
-    for n in names {
-        s.push(',');
-        s.push_str(&csv_field(n));
-    }
-    s.push('\n');
-    for r in best.iter().flatten() {
-        let Some(b) = &r.best else { continue };
-        let _ = write!(
-            s,
-            "{},{},{},{}",
-            csv_field(&r.method),
-            r.run,
-            b.evaluation.value,
-            csv_field(b.evaluation.tag.as_deref().unwrap_or(""))
-        );
-        for x in &b.position {
-            let _ = write!(s, ",{x}");
-        }
-        s.push('\n');
-    }
-    s
-}
-
 /// The terminal table: ours beside the paper's.
 pub fn format_table(summary: &Summary) -> String {
     let mut s = String::new();
@@ -490,11 +361,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn slugs_and_fields() {
+    fn slugs() {
         assert_eq!(slug("Canonical PSO"), "canonical-pso");
         assert_eq!(slug("PSO variant 3 (Gaussian)"), "pso-variant-3-gaussian");
-        assert_eq!(csv_field("a,b"), "\"a,b\"");
-        assert_eq!(csv_field("a \"b\""), "\"a \"\"b\"\"\"");
-        assert_eq!(csv_field("plain"), "plain");
     }
 }

@@ -2,11 +2,12 @@
 //! generation, resumable, interruptible.
 
 use super::job::{Job, Selection};
-use super::outputs::{self, Summary};
+use super::outputs;
 use super::progress::Progress;
 use super::seeding::start_job;
 use super::setup::Experiment;
 use super::store::{self, Checkpoint, CurveRow, OutDir, RunRecord};
+use super::summary::Summary;
 use super::trace::Tracer;
 use anyhow::{bail, Context, Result};
 use rayon::prelude::*;

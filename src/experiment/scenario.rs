@@ -210,6 +210,23 @@ pub struct LoadedScenario {
     pub scenario: Scenario,
 }
 
+/// The folder under which runs and sweeps write by default, each into
+/// its own `<name>/`.
+pub const RESULTS: &str = "results";
+
+/// The `*.toml` files of `dir`, sorted, not recursive.
+pub fn toml_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir)? {
+        let p = e?.path();
+        if p.extension().is_some_and(|x| x == "toml") && p.is_file() {
+            v.push(p);
+        }
+    }
+    v.sort();
+    Ok(v)
+}
+
 impl LoadedScenario {
     /// Read, parse and validate a scenario file (structure only: building the
     /// problem and the solvers is [`crate::experiment::Experiment::build`]).
@@ -287,6 +304,34 @@ impl LoadedScenario {
         // FNV-1a hash are stable.
         let json = serde_json::to_string(&self.scenario).expect("a scenario serialises");
         format!("{:016x}", crate::seed::fnv1a(&json))
+    }
+
+    /// The folder a run writes to unless told otherwise:
+    /// `results/<experiment.name>`.
+    pub fn default_out(&self) -> PathBuf {
+        Path::new(RESULTS).join(&self.scenario.experiment.name)
+    }
+
+    /// One line for listings: name, problem, runs and methods (and the
+    /// description on a second line).
+    pub fn describe(&self) -> String {
+        let s = &self.scenario;
+        let problem = match &s.problem.function {
+            Some(f) => format!("{f} {}-D", s.problem.dimension.unwrap_or(0)),
+            None => "biped CPG search".to_string(),
+        };
+        let methods: Vec<&str> = s.methods.iter().map(|m| m.name.as_str()).collect();
+        format!(
+            "{}: {problem}, {} runs x [{}]{}",
+            s.experiment.name,
+            s.experiment.runs,
+            methods.join(", "),
+            s.experiment
+                .description
+                .as_ref()
+                .map(|d| format!("\n    {d}"))
+                .unwrap_or_default()
+        )
     }
 
     /// Range checks after parsing.

@@ -212,7 +212,7 @@ pub fn trace_csv(records: &[super::store::RunRecord]) -> String {
             let _ = writeln!(
                 s,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                super::outputs::csv_field(&r.method),
+                super::csv_text::field(&r.method),
                 r.run,
                 t.generation,
                 t.evaluations,
@@ -224,7 +224,7 @@ pub fn trace_csv(records: &[super::store::RunRecord]) -> String {
                 opt(t.ebest_to_nearest_entry),
                 opt(t.ebest_estimate),
                 opt(t.ebest_true),
-                super::outputs::csv_field(t.ebest_branch.as_deref().unwrap_or("")),
+                super::csv_text::field(t.ebest_branch.as_deref().unwrap_or("")),
             );
         }
     }

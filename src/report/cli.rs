@@ -35,7 +35,7 @@ pub struct ReportArgs {
     /// The folders are biped `nepso run` outputs: replay every run's final
     /// best and print, per method, the runs in eq. 28 and the walks (the
     /// screens' walk score: eq. 28 with torso_x + S_max of at least
-    /// `nepso::experiment::sweep::table11::WALK_METRES`), with one-sided
+    /// `nepso::study::sweep::table11::WALK_METRES`), with one-sided
     /// Fisher tests of the walk counts between every two rows.
     #[arg(long, conflicts_with = "sweep")]
     pub walks: bool,
@@ -55,9 +55,9 @@ pub fn report(args: &ReportArgs) -> Result<()> {
     if args.walks {
         let mut rows = Vec::new();
         for d in &args.dirs {
-            rows.extend(crate::experiment::walks::folder_walks(d)?);
+            rows.extend(crate::study::walks::folder_walks(d)?);
         }
-        return write_out(args, &crate::experiment::walks::walks_markdown(&rows));
+        return write_out(args, &crate::report::walks::walks_markdown(&rows));
     }
     if args.sweep {
         let mut text = String::new();

@@ -1,6 +1,7 @@
 //! Reading one results folder: `summary.csv` and `scenario.toml`.
 
-use anyhow::{anyhow, bail, Context, Result};
+use crate::experiment::best_params::{self, BestParams};
+use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
 /// A CSV as header + rows of strings (the committed tables of the
@@ -101,83 +102,6 @@ pub struct FolderResult {
 /// The robustness header of a folder and, per method, its cell.
 pub type RobustCells = (String, Vec<(String, String)>);
 
-fn cell(rec: &csv::StringRecord, idx: Option<usize>) -> Option<&str> {
-    idx.and_then(|i| rec.get(i))
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-}
-
-fn num(file: &Path, line: usize, col: &str, s: Option<&str>) -> Result<Option<f64>> {
-    match s {
-        None => Ok(None),
-        Some(t) => t.parse::<f64>().map(Some).map_err(|_| {
-            anyhow!(
-                "{}: line {line}: column {col}: not a number: {t:?}",
-                file.display()
-            )
-        }),
-    }
-}
-
-/// Parse the text of a `summary.csv` (`file` only names it in errors).
-pub fn parse_summary(file: &Path, text: &str) -> Result<Vec<MethodRow>> {
-    let mut rd = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-    let headers = rd
-        .headers()
-        .with_context(|| format!("{}: reading the header", file.display()))?
-        .clone();
-    let col = |name: &str| headers.iter().position(|h| h.trim() == name);
-    let required = [
-        "method",
-        "runs",
-        "mean_best",
-        "median_best",
-        "min_best",
-        "max_best",
-    ];
-    for r in required {
-        if col(r).is_none() {
-            bail!(
-                "{}: missing column {r:?} (header: {:?})",
-                file.display(),
-                headers
-            );
-        }
-    }
-    let mut rows = Vec::new();
-    for (i, rec) in rd.records().enumerate() {
-        let line = i + 2;
-        let rec = rec.with_context(|| format!("{}: line {line}", file.display()))?;
-        let need = |name: &str| -> Result<f64> {
-            num(file, line, name, cell(&rec, col(name)))?
-                .ok_or_else(|| anyhow!("{}: line {line}: column {name} is empty", file.display()))
-        };
-        let opt = |name: &str| num(file, line, name, cell(&rec, col(name)));
-        let method = cell(&rec, col("method"))
-            .ok_or_else(|| anyhow!("{}: line {line}: empty method", file.display()))?
-            .to_string();
-        let runs = cell(&rec, col("runs"))
-            .and_then(|s| s.parse::<usize>().ok())
-            .ok_or_else(|| anyhow!("{}: line {line}: runs is not a count", file.display()))?;
-        rows.push(MethodRow {
-            method,
-            runs,
-            mean_best: need("mean_best")?,
-            std_best: opt("std_best")?,
-            median_best: need("median_best")?,
-            min_best: need("min_best")?,
-            max_best: need("max_best")?,
-            mean_time_us: opt("mean_time_us")?,
-            paper_value: opt("paper_value")?,
-            paper_time_us: opt("paper_time_us")?,
-        });
-    }
-    if rows.is_empty() {
-        bail!("{}: no method rows", file.display());
-    }
-    Ok(rows)
-}
-
 fn render_value(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
@@ -187,28 +111,24 @@ fn render_value(v: &toml::Value) -> String {
 
 /// The robustness cells of a `best-params.csv`, if it has them.
 fn load_robust(path: &Path) -> Result<Option<RobustCells>> {
-    let mut rd =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let h: Vec<String> = rd.headers()?.iter().map(str::to_string).collect();
-    let find = |p: &str| h.iter().position(|c| c.starts_with(p));
-    let (Some(e), Some(w), Some(m)) = (
-        find("robust_eq28_"),
-        find("robust_walk_"),
-        h.iter().position(|c| c == "method"),
-    ) else {
+    let file = BestParams::read(path)?;
+    let Some(names) = &file.robust_names else {
         return Ok(None);
     };
-    let tail = h[e].trim_start_matches("robust_eq28_").replace('_', ", ");
-    let mut cells = Vec::new();
-    for rec in rd.records() {
-        let rec = rec?;
-        let f = |i: usize| rec.get(i).unwrap_or("").parse::<f64>().ok();
-        let txt = match (f(e), f(w)) {
-            (Some(a), Some(b)) => format!("eq28 {a:.2}, walk {b:.2}"),
-            _ => "–".to_string(),
-        };
-        cells.push((rec.get(m).unwrap_or("").to_string(), txt));
-    }
+    let tail = names[0]
+        .trim_start_matches(best_params::ROBUST_PREFIXES[0])
+        .replace('_', ", ");
+    let cells = file
+        .rows
+        .iter()
+        .map(|r| {
+            let txt = match r.robust {
+                Some([e, w, _]) => format!("eq28 {e:.2}, walk {w:.2}"),
+                _ => "–".to_string(),
+            };
+            (r.method.clone(), txt)
+        })
+        .collect();
     Ok(Some((format!("best gait robust ({tail})"), cells)))
 }
 
@@ -217,7 +137,7 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
     let summary = dir.join("summary.csv");
     let text = std::fs::read_to_string(&summary)
         .with_context(|| format!("reading {}", summary.display()))?;
-    let rows = parse_summary(&summary, &text)?;
+    let rows = crate::experiment::summary::parse(&summary, &text)?;
     let mut out = FolderResult {
         dir: dir.to_path_buf(),
         name: dir
@@ -232,7 +152,7 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
         rows,
         robust: None,
     };
-    let best = dir.join("best-params.csv");
+    let best = dir.join(best_params::FILE);
     if best.is_file() {
         out.robust = load_robust(&best)?;
     }

@@ -17,8 +17,11 @@ pub mod format;
 pub mod load;
 pub mod markdown;
 pub mod page;
+pub mod reproduce;
 pub mod sweep;
+pub mod table11;
 pub mod verdicts;
+pub mod walks;
 
 pub use load::{load_folder, FolderResult, MethodRow};
 pub use markdown::{render, ReportOptions};

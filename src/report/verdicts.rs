@@ -7,7 +7,7 @@
 //! docs/study-cpg.md).
 
 use super::load::{load_folder, CsvTable};
-use crate::experiment::sweep::table11::{TABLE69_FIT_MARK, WALK_METRES};
+use crate::study::sweep::table11::{TABLE69_FIT_MARK, WALK_METRES};
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::Path;

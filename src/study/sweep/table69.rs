@@ -8,12 +8,12 @@
 //! functions in Table 5, which the fit keeps, as docs/study-cpg.md wrote
 //! before the screen), so a robot reading and its Tables 6–9 fit are the
 //! same NEPSO reading by construction. The fit is the numerical study's
-//! ([`super::report`]).
+//! ([`super::score`]).
 
 use super::execute::{run_sweep, SweepOptions};
 use super::expand::Sweep;
 use super::folders::FolderReading;
-use super::report;
+use super::score;
 use anyhow::{Context, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -113,15 +113,15 @@ pub fn fit_rows(
             ..Default::default()
         },
     )?;
-    let scores = report::score(&res, &fit.spec)?;
+    let scores = score::score(&res, &fit.spec)?;
     let write = |name: &str, text: String| {
         crate::experiment::store::write_atomic(&dir.join(name), text.as_bytes())
     };
     write(
         "readings.csv",
-        report::readings_csv(&res, &fit.spec, &scores),
+        score::readings_csv(&res, &fit.spec, &scores),
     )?;
-    write("sweep.csv", report::sweep_csv(&res, &fit.spec, &scores))?;
+    write("sweep.csv", score::sweep_csv(&res, &fit.spec, &scores))?;
     Ok(Some(
         scores
             .iter()

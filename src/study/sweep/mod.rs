@@ -26,7 +26,7 @@
 //! [`Sweep::load`] reads it, [`Sweep::readings`] lists the readings,
 //! [`Sweep::instantiate`] applies one to a base (a validated
 //! [`crate::experiment::LoadedScenario`]), [`run_sweep`] runs them, and
-//! [`report`] computes the fit, the claims and the paired statistics and
+//! [`score`] computes the fit, the claims and the paired statistics and
 //! writes the CSVs.
 
 pub mod adoption;
@@ -34,13 +34,15 @@ pub mod execute;
 pub mod expand;
 pub mod folders;
 pub mod nepso_stages;
-pub mod report;
+pub mod score;
 pub mod spec;
 pub mod table11;
 pub mod table69;
 
 pub use execute::{run_one, run_sweep, BaseInfo, SweepOptions, SweepResults};
-pub use expand::{expand_file, value_text, Reading, ReadingSpec, Sweep, MAX_READINGS};
+pub use expand::{
+    expand_file, is_sweep_file, value_text, Reading, ReadingSpec, Sweep, MAX_READINGS,
+};
 pub use folders::{
     estimate, folder_readings, run_folders, Estimate, FolderOptions, FolderOutcome, FolderReading,
     MethodRuns,

@@ -65,6 +65,15 @@ pub struct Reading {
     pub loaded: LoadedScenario,
 }
 
+/// Whether the file at `p` is a sweep file (it has a top-level `[sweep]`
+/// table); `false` if it cannot be read or parsed.
+pub fn is_sweep_file(p: &Path) -> bool {
+    std::fs::read_to_string(p)
+        .ok()
+        .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
+        .is_some_and(|t| t.contains_key("sweep"))
+}
+
 /// Every reading of the sweep file at `path`, applied to every base.
 pub fn expand_file(path: &Path) -> Result<Vec<Reading>, ScenarioError> {
     let sweep = Sweep::load(path)?;
@@ -371,6 +380,34 @@ impl Sweep {
             }
         }
         Ok(out)
+    }
+
+    /// The folder a sweep writes to unless told otherwise:
+    /// `results/<sweep.name>` (`results/sweep` without a name).
+    pub fn default_out(&self) -> PathBuf {
+        Path::new(crate::experiment::scenario::RESULTS)
+            .join(self.spec.name.as_deref().unwrap_or("sweep"))
+    }
+
+    /// Build every reading on every base (what `nepso check` does with a
+    /// sweep file), and describe the sweep in one line.
+    pub fn check(&self) -> Result<String, ScenarioError> {
+        let readings = self.readings()?;
+        for r in &readings {
+            for b in 0..self.bases.len() {
+                crate::experiment::Experiment::build(self.instantiate(r, b)?)?;
+            }
+        }
+        Ok(format!(
+            "sweep: {} readings x {} base(s) [{}]",
+            readings.len(),
+            self.bases.len(),
+            self.bases
+                .iter()
+                .map(|b| b.label.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
     }
 
     /// Every name in `names` is a reading of this sweep (`--reading`).

@@ -176,7 +176,7 @@ pub fn t2_resampled(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::sweep::table11::RunEnd;
+    use crate::study::sweep::table11::RunEnd;
 
     fn method(name: &str, nepso: bool, values: &[(f64, bool)]) -> MethodScore {
         MethodScore {

@@ -4,12 +4,13 @@
 use super::context::{mann_whitney_two_sided, ContextRow, PYCMA};
 use super::rule::{self, candidate_passes, claims_at_alpha, PsoTests};
 use super::Adoption;
-use crate::experiment::sweep::folders::FolderReading;
-use crate::experiment::sweep::table11::{
-    self, MethodScore, ReadingScore, PAPER_EQ28_ABOVE, PAPER_WALK_ABOVE, WALK_METRES,
-};
+use crate::experiment::csv_text::field;
 use crate::plot::{BandSeries, Panel, RateGroup};
 use crate::stats::Describe;
+use crate::study::sweep::folders::FolderReading;
+use crate::study::sweep::table11::{
+    self, MethodScore, ReadingScore, PAPER_EQ28_ABOVE, PAPER_WALK_ABOVE, WALK_METRES,
+};
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -24,14 +25,6 @@ fn num(v: f64) -> String {
 
 fn opt(v: Option<f64>) -> String {
     v.map(num).unwrap_or_default()
-}
-
-fn field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
 }
 
 fn yes(b: bool) -> &'static str {

@@ -18,10 +18,10 @@
 //! * (c) Table 12 under every mapping of [`Table12Mapping`]: branch,
 //!   fitness, torso_x, walks (eq. 28 and torso_x > 0.5 m).
 
-use super::scenario::LoadedScenario;
-use super::setup::Experiment;
 use crate::biped::robustness::walks;
 use crate::cpg::table12::Table12Mapping;
+use crate::experiment::scenario::LoadedScenario;
+use crate::experiment::setup::Experiment;
 use crate::optim::Problem;
 use crate::seed::{run_rng, SearchRng};
 use anyhow::{bail, Context, Result};

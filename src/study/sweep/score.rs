@@ -19,6 +19,7 @@
 use super::execute::SweepResults;
 use super::expand::value_text;
 use super::spec::{Claim, SweepSection};
+use crate::experiment::csv_text::field as csv_field;
 use crate::stats::{paired, Describe, Paired};
 use anyhow::{bail, Result};
 use std::fmt::Write as _;
@@ -39,7 +40,7 @@ pub struct ReadingScore {
 /// The fit of (our mean, paper value) pairs: RMS of log10 ratios.
 ///
 /// ```
-/// use nepso::experiment::sweep::report::fit_score;
+/// use nepso::study::sweep::score::fit_score;
 /// assert_eq!(fit_score(&[(1.0, 1.0), (10.0, 10.0)]), 0.0);
 /// // A factor 10 on one of two values: sqrt((1 + 0) / 2).
 /// assert!((fit_score(&[(10.0, 1.0), (2.0, 2.0)]) - 0.5f64.sqrt()).abs() < 1e-15);
@@ -167,14 +168,6 @@ fn num(x: f64) -> String {
         String::new()
     } else {
         format!("{x}")
-    }
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
     }
 }
 
