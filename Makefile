@@ -1,5 +1,5 @@
 # The two commands of the README. Both install what is missing first.
-.PHONY: deps reproduce test test-slurm lint bench pytest python extra bench-python bbob-quick bbob-estimate bbob
+.PHONY: deps reproduce test test-slurm lint bench pytest python extra bench-python bbob-quick bbob-estimate bbob soak
 
 # The Python bindings (python/) are tested in this venv; the extension is
 # built by maturin into cargo's own target dir, so the library is compiled
@@ -68,6 +68,20 @@ test-slurm: deps
 # Benchmarks that print ratios (Rust/C, NEPSO/PSO, 2 workers/1 worker).
 bench: deps
 	cargo bench --workspace
+
+# The soak (not a CI step): SOAK_EVALS biped evaluations (uniform random
+# candidates, the default robot, 10 s episodes, one thread) through the
+# sandbox's persistent workers, from Rust (examples/soak.rs) and from Python
+# (examples/python/soak.py). Each prints the parent's and the workers' RSS at
+# 0, 1 %, 10 % and 100 % of the evaluations and the count of non-finite
+# fitness values, and fails if either memory moves by more than 5 MB from
+# 10 % on or a value is not finite. 10^5 took 2.1 min (Rust) and 2.4 min
+# (Python) on this 2-core machine, 4.5 min in all with the builds done.
+SOAK_EVALS ?= 100000
+soak: deps python
+	cargo build --release --example soak
+	nice -n 10 target/release/examples/soak --evals $(SOAK_EVALS)
+	nice -n 10 $(PY) examples/python/soak.py --evals $(SOAK_EVALS)
 
 # Extras for the comparisons (not needed by the tests): pyswarms, nevergrad,
 # pycma, COCO (cocoex, cocopp), in their own venv with the package.
