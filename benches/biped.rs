@@ -13,8 +13,8 @@
 use nepso::biped::episode::{run_episode, run_episode_logged, world_settings};
 use nepso::biped::model::Robot;
 use nepso::biped::{BipedConfig, Stepper};
-use nepso::cli::evaluate::{read_params, to_vector};
 use nepso::cpg::{CpgParams, ParamSpace};
+use nepso::experiment::param_file::{read_params, to_vector};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
@@ -22,9 +22,7 @@ use std::time::Instant;
 #[path = "support/cpu.rs"]
 mod cpu;
 
-#[path = "../tests/support/csrc.rs"]
-mod csrc;
-use csrc::nepso_ref_biped;
+use nepso_csrc::nepso_ref_biped;
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));

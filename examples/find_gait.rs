@@ -77,8 +77,8 @@ fn main() -> anyhow::Result<()> {
     eprintln!("random phase tags: {tags:?}, non-finite values: {nonfinite}");
     let start: String = arg(&args, "--start", "random".to_string());
     if start.ends_with(".toml") {
-        let file = nepso::cli::evaluate::read_params(std::path::Path::new(&start))?;
-        bx = nepso::cli::evaluate::to_vector(prob.space(), &file.named)?;
+        let file = nepso::experiment::param_file::read_params(std::path::Path::new(&start))?;
+        bx = nepso::experiment::param_file::to_vector(prob.space(), &file.named)?;
         let e = prob.evaluate(&bx);
         bv = e.value;
         btag = e.tag;

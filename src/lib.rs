@@ -21,8 +21,9 @@
 //!    fitness).
 //! 3. **the experiments**, feature `cli` (the default): `plot`,
 //!    `experiment` (scenario files, seeded runs, checkpoints, CSV outputs),
-//!    `study` (the interpretation studies: sweeps and their scores),
-//!    `report` and `cli`.
+//!    `study` (the interpretation studies: sweeps and their scores) and
+//!    `report`. The command line (`src/cli/`) is the binary's, not a module
+//!    of this library: it parses arguments, calls these, and prints.
 //!
 //! Every place where the paper is ambiguous is a named interpretation; see
 //! `docs/INTERPRETATIONS.md`.
@@ -45,8 +46,6 @@ pub mod ode;
 pub mod sandbox;
 
 // The experiments floor (feature `cli`).
-#[cfg(feature = "cli")]
-pub mod cli;
 #[cfg(feature = "cli")]
 pub mod experiment;
 #[cfg(feature = "cli")]

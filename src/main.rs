@@ -2,7 +2,7 @@
 //! files, resume, shard and merge them, and evaluate single gaits.
 
 use clap::{Parser, Subcommand};
-use nepso::cli;
+mod cli;
 
 /// Reproduction of Kim, Lee & Lee: CPG parameter search for a biped robot
 /// with nonparametric-estimation-based PSO (NEPSO).
@@ -40,7 +40,7 @@ enum Command {
     /// The robot-readings study: random-vector eq. 28 rate, short PSO, Table 12.
     CpgStudy(cli::cpg_study::CpgStudyArgs),
     /// Markdown tables (ranks, flags, cross-table) from results folders.
-    Report(nepso::report::cli::ReportArgs),
+    Report(cli::report::ReportArgs),
 }
 
 fn main() {
@@ -57,7 +57,7 @@ fn main() {
         Command::Render(a) => cli::render::render(a),
         Command::Robustness(a) => cli::robustness::robustness(a),
         Command::CpgStudy(a) => cli::cpg_study::cpg_study(a),
-        Command::Report(a) => nepso::report::cli::report(a),
+        Command::Report(a) => cli::report::report(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -9,7 +9,7 @@
 //!
 //! `NEPSO_SIMD_OFF` (a comma-separated list of [`VectorCopy::name`]s, or
 //! `all`) turns copies off for a whole process, e.g. a CPG search:
-//! `NEPSO_SIMD_OFF=all nepso run ...`; [`set_enabled`] does it at run time.
+//! `NEPSO_SIMD_OFF=all nepso run ...`; the tests' and benchmarks' `set_enabled` does it at run time.
 
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -92,7 +92,10 @@ pub fn enabled(copy: VectorCopy) -> bool {
     mask() & copy.bit() == 0
 }
 
-/// Switch `copy` on or off for the whole process.
+/// Switch `copy` on or off for the whole process (`NEPSO_SIMD_OFF` is the
+/// user's switch). A test hook (feature `test-hooks`), for the benchmarks
+/// that measure what a copy gains.
+#[cfg(any(test, feature = "test-hooks"))]
 pub fn set_enabled(copy: VectorCopy, on: bool) {
     let m = mask();
     let new = if on { m & !copy.bit() } else { m | copy.bit() };

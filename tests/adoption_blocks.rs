@@ -25,6 +25,9 @@ const COMMAND_LINE_SEEDS: [u64; 6] = [1, 3, 4, 5, 21, 2002];
 /// The label pycma's runs are seeded by (examples/python/pycma_biped.py).
 const PYCMA_LABEL: &str = "pycma";
 
+/// A box: its lower and upper corners.
+type Box = (Vec<f64>, Vec<f64>);
+
 /// What a seed block is made of: the scenarios it runs.
 struct Block {
     seed: u64,
@@ -34,7 +37,7 @@ struct Block {
 
 impl Block {
     /// (method label, swarm size, box) of every method of every scenario.
-    fn methods(&self) -> Vec<(String, usize, (Vec<f64>, Vec<f64>))> {
+    fn methods(&self) -> Vec<(String, usize, Box)> {
         let mut out = Vec::new();
         for loaded in &self.scenarios {
             let exp = Experiment::build(loaded.clone()).expect("a valid scenario");

@@ -2,8 +2,8 @@
 //! trajectory / picture outputs.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem, Trajectory};
-use nepso::cli::evaluate::{parse_config, read_params, to_vector};
 use nepso::cpg::{ParamSpace, Tau1Range};
+use nepso::experiment::param_file::{parse_config, read_params, to_vector};
 use std::path::Path;
 
 fn gait(name: &str) -> std::path::PathBuf {
@@ -84,7 +84,7 @@ fn write_gait_writes_trajectory_and_pictures() {
     let p = BipedProblem::new(cfg).unwrap();
     let x = to_vector(p.space(), &f.named).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    nepso::experiment::outputs::write_gait(&p, &x, dir.path(), "w").unwrap();
+    nepso::experiment::gaits::write_gait(&p, &x, dir.path(), "w").unwrap();
     let csv = dir.path().join("w-trajectory.csv");
     let t = Trajectory::read_csv(std::fs::File::open(&csv).unwrap()).unwrap();
     // 1001 rows (t = 0 and 1000 steps) kept every 10th, plus the last.

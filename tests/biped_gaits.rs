@@ -2,7 +2,7 @@
 //! both walkers reach eq. 28 and walk forward for 10 s; Table 12 stands.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 use nepso::biped::BipedProblem;
-use nepso::cli::evaluate::{read_params, to_vector};
+use nepso::experiment::param_file::{read_params, to_vector};
 use std::path::Path;
 
 fn run(name: &str) -> nepso::biped::Outcome {

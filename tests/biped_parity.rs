@@ -5,11 +5,11 @@
 use nepso::biped::episode::{run_episode_logged, world_settings};
 use nepso::biped::model::Robot;
 use nepso::biped::{BipedConfig, Stepper, Trajectory};
-use nepso::cli::evaluate::{read_params, to_vector};
 use nepso::cpg::ParamSpace;
+use nepso::experiment::param_file::{read_params, to_vector};
 use std::path::Path;
 
-use crate::support::csrc::nepso_ref_biped;
+use nepso_csrc::nepso_ref_biped;
 
 fn walker(t_pre: f64, stepper: Stepper) -> (BipedConfig, Vec<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gaits/walker-es-seed3.toml");

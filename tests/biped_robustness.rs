@@ -6,13 +6,13 @@ use nepso::optim::Problem;
 
 fn walker() -> Vec<f64> {
     // The committed walker gait, read through the CLI's parser.
-    let f = nepso::cli::evaluate::read_params(std::path::Path::new(concat!(
+    let f = nepso::experiment::param_file::read_params(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/gaits/walker-es-seed3.toml"
     )))
     .unwrap();
     let p = BipedProblem::new(BipedConfig::default()).unwrap();
-    nepso::cli::evaluate::to_vector(p.space(), &f.named).unwrap()
+    nepso::experiment::param_file::to_vector(p.space(), &f.named).unwrap()
 }
 
 fn config(t_pre: f64) -> BipedConfig {

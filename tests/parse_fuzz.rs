@@ -12,9 +12,9 @@
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use nepso::biped::BipedProblem;
-use nepso::cli::evaluate::{read_params, to_vector};
 use nepso::cpg::{ParamSpace, Tau1Range};
 use nepso::experiment::limits;
+use nepso::experiment::param_file::{read_params, to_vector};
 use nepso::experiment::scenario::ProblemKind;
 use nepso::experiment::{Experiment, LoadedScenario};
 use proptest::prelude::*;

@@ -1,8 +1,8 @@
 //! `nepso cpg-study SCENARIO`: the robot-readings study
-//! ([`crate::study::cpg_study`]).
+//! ([`nepso::study::cpg_study`]).
 
-use crate::study::cpg_study::{self, StudyOptions};
 use anyhow::{Context, Result};
+use nepso::study::cpg_study::{self, StudyOptions};
 use std::path::PathBuf;
 use std::time::Instant;
 

@@ -1,19 +1,25 @@
 //! `nepso evaluate`: one parameter vector through one episode.
 
-use crate::biped::robustness::{self, PerturbSpec};
-use crate::biped::{BipedConfig, BipedProblem, Trajectory};
-use crate::cpg::ParamSpace;
-use crate::plot::{animate, gait as render};
 use anyhow::Context;
-use std::path::{Path, PathBuf};
+use nepso::biped::robustness::{self, PerturbSpec};
+use nepso::biped::{BipedProblem, Trajectory};
+use nepso::experiment::param_file::{self, parse_config, to_vector, ParamFile};
+use nepso::plot::{animate, gait as render};
+use std::path::PathBuf;
 
 /// Arguments of `nepso evaluate`.
 #[derive(Debug, clap::Args)]
 pub struct EvaluateArgs {
     /// A parameter file: TOML with a `[params]` table of named values (and
     /// optionally a `[biped]` table), or CSV (a header of names and one row
-    /// of values, or `name,value` rows).
+    /// of values, or `name,value` rows), or a search's `best-params.csv`
+    /// (with `--method`).
     pub params: PathBuf,
+    /// With a search's `best-params.csv` as PARAMS: the method whose best
+    /// vector to evaluate (the robot is the search's, from the
+    /// `scenario.toml` beside it).
+    #[arg(long)]
+    pub method: Option<String>,
     /// A biped configuration TOML (a `[biped]` table, or the bare fields);
     /// replaces the `[biped]` table of the parameter file.
     #[arg(long)]
@@ -54,107 +60,6 @@ pub struct EvaluateArgs {
     pub perturb_csv: Option<PathBuf>,
 }
 
-/// Parse a biped configuration: a `[biped]` table or the bare fields.
-pub fn parse_config(text: &str) -> anyhow::Result<BipedConfig> {
-    let v: toml::Table = toml::from_str(text)?;
-    let t = match v.get("biped") {
-        Some(toml::Value::Table(t)) => t.clone(),
-        Some(_) => anyhow::bail!("`biped` must be a table"),
-        None => v,
-    };
-    Ok(toml::Value::Table(t).try_into()?)
-}
-
-/// A parameter file's content.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ParamFile {
-    /// The named values, in file order.
-    pub named: Vec<(String, f64)>,
-    /// The `[biped]` table, if the file has one.
-    pub config: Option<BipedConfig>,
-}
-
-/// Read a parameter file (TOML `[params]` + optional `[biped]`, or CSV).
-pub fn read_params(path: &Path) -> anyhow::Result<ParamFile> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let is_csv = path.extension().and_then(|e| e.to_str()) == Some("csv");
-    if is_csv {
-        let mut rd = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .trim(csv::Trim::All)
-            .from_reader(text.as_bytes());
-        let recs: Vec<csv::StringRecord> = rd.records().collect::<Result<_, _>>()?;
-        let mut out = Vec::new();
-        let two_col = recs.iter().all(|r| r.len() == 2) && recs.len() > 2;
-        if two_col {
-            for r in &recs {
-                if r[0].eq_ignore_ascii_case("name") {
-                    continue;
-                }
-                out.push((
-                    r[0].to_string(),
-                    r[1].parse::<f64>()
-                        .with_context(|| format!("value of `{}`", &r[0]))?,
-                ));
-            }
-        } else {
-            anyhow::ensure!(
-                recs.len() >= 2,
-                "a CSV needs a header row of names and a row of values"
-            );
-            for (n, v) in recs[0].iter().zip(recs[1].iter()) {
-                out.push((
-                    n.to_string(),
-                    v.parse::<f64>()
-                        .with_context(|| format!("value of `{n}`"))?,
-                ));
-            }
-        }
-        return Ok(ParamFile {
-            named: out,
-            config: None,
-        });
-    }
-    let v: toml::Table =
-        toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
-    for k in v.keys() {
-        anyhow::ensure!(
-            k == "params" || k == "biped",
-            "unknown top-level key `{k}` (expected `params` and optionally `biped`)"
-        );
-    }
-    let cfg = match v.get("biped") {
-        Some(b) => Some(
-            b.clone()
-                .try_into::<BipedConfig>()
-                .context("the [biped] table")?,
-        ),
-        None => None,
-    };
-    let params = v
-        .get("params")
-        .and_then(|p| p.as_table())
-        .context("no [params] table")?;
-    let mut out = Vec::new();
-    for (k, val) in params {
-        let x = val
-            .as_float()
-            .or_else(|| val.as_integer().map(|i| i as f64))
-            .with_context(|| format!("parameter `{k}` is not a number"))?;
-        out.push((k.clone(), x));
-    }
-    Ok(ParamFile {
-        named: out,
-        config: cfg,
-    })
-}
-
-/// [`ParamSpace::vector_from_named`] as an `anyhow` error (the CLI's).
-pub fn to_vector(space: &ParamSpace, named: &[(String, f64)]) -> anyhow::Result<Vec<f64>> {
-    space.vector_from_named(named).map_err(anyhow::Error::msg)
-}
-
 /// A progress bar over the `n` copies of `--perturb`, on stderr when it
 /// is a terminal (hidden otherwise, so logs and pipes stay clean).
 fn copies_bar(n: usize) -> indicatif::ProgressBar {
@@ -178,7 +83,7 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
     let ParamFile {
         named,
         config: file_cfg,
-    } = read_params(&args.params)?;
+    } = param_file::read_any(&args.params, args.method.as_deref())?;
     let cfg = match &args.config {
         Some(p) => parse_config(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
@@ -227,7 +132,7 @@ pub fn evaluate(args: &EvaluateArgs) -> anyhow::Result<()> {
 }
 
 /// The nominal episode's measurements, branch and fitness.
-fn print_outcome(o: &crate::biped::Outcome, wall: f64) {
+fn print_outcome(o: &nepso::biped::Outcome, wall: f64) {
     if let Some(m) = &o.measurements {
         println!("torso_x      {:.6} m", m.torso_x);
         println!("left_foot_x  {:.6} m", m.left_foot_x);
@@ -293,7 +198,7 @@ fn pictures(
     args: &EvaluateArgs,
     problem: &BipedProblem,
     traj: &Trajectory,
-    o: &crate::biped::Outcome,
+    o: &nepso::biped::Outcome,
     p: &std::path::Path,
 ) -> anyhow::Result<()> {
     let title = format!(
@@ -308,7 +213,7 @@ fn pictures(
     render::render_gait(traj, &problem.config().model, p, &title)?;
     println!("picture      {}.svg / .png", p.display());
     if args.animate {
-        let gif = crate::plot::with_suffix(p, "gif");
+        let gif = nepso::plot::with_suffix(p, "gif");
         let a = animate::animate_gait(traj, problem.config(), &gif, &title)?;
         println!("animation    {} ({} frames)", gif.display(), a.frames);
     }

@@ -1,9 +1,9 @@
 //! `nepso scenarios` (list) and `nepso check` (validate only).
 
-use crate::experiment::scenario::toml_files;
-use crate::experiment::{Experiment, LoadedScenario};
-use crate::study::sweep::{is_sweep_file, Sweep};
 use anyhow::Result;
+use nepso::experiment::scenario::toml_files;
+use nepso::experiment::{Experiment, LoadedScenario};
+use nepso::study::sweep::{is_sweep_file, Sweep};
 use std::path::PathBuf;
 
 /// Arguments of `nepso check`.

@@ -1,7 +1,7 @@
 //! `nepso merge`: join slices into the files a whole run writes.
 
-use crate::experiment::{self, outputs};
 use anyhow::Result;
+use nepso::experiment::{self, outputs};
 use std::path::PathBuf;
 
 /// Arguments of `nepso merge`.

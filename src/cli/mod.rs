@@ -6,6 +6,7 @@ pub mod evaluate;
 pub mod inspect;
 pub mod merge;
 pub mod render;
+pub mod report;
 pub mod reproduce;
 pub mod robustness;
 pub mod run;

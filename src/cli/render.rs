@@ -1,11 +1,12 @@
 //! `nepso render`: trajectory CSVs (or folders of them) into gait pictures
 //! and animated GIFs.
 
-use super::evaluate::parse_config;
-use crate::biped::{BipedConfig, Trajectory};
-use crate::plot::{animate, gait as still};
 use anyhow::Context;
-use std::path::{Path, PathBuf};
+use nepso::biped::Trajectory;
+use nepso::experiment::gaits;
+use nepso::experiment::param_file::parse_config;
+use nepso::plot::{animate, gait as still};
+use std::path::PathBuf;
 
 /// Arguments of `nepso render`.
 #[derive(Debug, clap::Args)]
@@ -43,13 +44,13 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let mut csvs = Vec::new();
     for p in &args.trajectory {
         if p.is_dir() {
-            let before = csvs.len();
-            find_trajectories(p, &mut csvs)?;
+            let found = gaits::trajectories(p)?;
             anyhow::ensure!(
-                csvs.len() > before,
+                !found.is_empty(),
                 "{} holds no *-trajectory.csv",
                 p.display()
             );
+            csvs.extend(found);
         } else {
             csvs.push(p.clone());
         }
@@ -71,18 +72,11 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
             .with_context(|| format!("reading {}", csv.display()))?;
         let cfg = match &fixed {
             Some(c) => c.clone(),
-            None => run_config(csv)?,
+            None => gaits::config_of(csv)?,
         };
         let base = match &args.out {
             Some(p) => p.clone(),
-            None => {
-                let stem = csv
-                    .file_stem()
-                    .and_then(|s| s.to_str())
-                    .unwrap_or("trajectory");
-                let stem = stem.strip_suffix("-trajectory").unwrap_or(stem);
-                csv.with_file_name(format!("{stem}-gait"))
-            }
+            None => gaits::picture_stem(csv),
         };
         let title = args
             .title
@@ -93,7 +87,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
             println!("wrote {}.svg and {}.png", base.display(), base.display());
         }
         if args.animate {
-            let gif = crate::plot::with_suffix(&base, "gif");
+            let gif = nepso::plot::with_suffix(&base, "gif");
             let a = animate::animate_gait(&traj, &cfg, &gif, &title)?;
             println!(
                 "wrote {} ({} frames, {:.0} kB)",
@@ -104,50 +98,4 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
-}
-
-/// Every `*-trajectory.csv` below `dir`, in sorted order.
-fn find_trajectories(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("reading {}", dir.display()))?
-        .map(|e| e.map(|e| e.path()))
-        .collect::<Result<_, _>>()?;
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            find_trajectories(&p, out)?;
-        } else if p
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n.ends_with("-trajectory.csv"))
-        {
-            out.push(p);
-        }
-    }
-    Ok(())
-}
-
-/// The biped configuration of the run a gait CSV belongs to: the
-/// `[biped]` table of `RUN/scenario.toml` for `RUN/gaits/X.csv`, else the
-/// defaults.
-fn run_config(csv: &Path) -> anyhow::Result<BipedConfig> {
-    let scenario = csv
-        .parent()
-        .filter(|d| d.file_name().is_some_and(|n| n == "gaits"))
-        .and_then(Path::parent)
-        .map(|run| run.join("scenario.toml"));
-    match scenario {
-        Some(p) if p.is_file() => {
-            let text =
-                std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
-            let v: toml::Table =
-                toml::from_str(&text).with_context(|| format!("parsing {}", p.display()))?;
-            match v.get("biped") {
-                Some(_) => parse_config(&text)
-                    .with_context(|| format!("the [biped] table of {}", p.display())),
-                None => Ok(BipedConfig::default()),
-            }
-        }
-        _ => Ok(BipedConfig::default()),
-    }
 }

@@ -1,8 +1,8 @@
 //! `nepso reproduce`: every scenario of `scenarios/quick/` or `scenarios/`.
 
-use crate::experiment;
-use crate::report::reproduce::{self, ReproduceOptions, Reproduced};
 use anyhow::Result;
+use nepso::experiment;
+use nepso::report::reproduce::{self, ReproduceOptions, Reproduced};
 use std::path::PathBuf;
 use std::time::Duration;
 

@@ -1,8 +1,8 @@
 //! `nepso robustness DIR...`: add the robustness columns to the
 //! `best-params.csv` of CPG search folders.
 
-use crate::study::robust_columns;
 use anyhow::Result;
+use nepso::study::robust_columns;
 use std::path::PathBuf;
 
 /// Arguments of `nepso robustness`.

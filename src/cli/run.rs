@@ -1,10 +1,10 @@
 //! `nepso run`: one scenario, or a slice of it.
 
-use crate::experiment::{
+use anyhow::Result;
+use nepso::experiment::{
     self, outputs, parse_runs, parse_shard, Experiment, LoadedScenario, RunOptions, RunOutcome,
     Selection,
 };
-use anyhow::Result;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -45,7 +45,9 @@ pub struct RunArgs {
     /// once every job is finished, e.g. results/cpg-study/nepso-diagnosis.
     #[arg(long, value_name = "BASE", requires = "trace")]
     pub trace_figure: Option<PathBuf>,
-    /// Test hook: sleep this many milliseconds after every generation.
+    /// Test hook: sleep this many milliseconds after every generation
+    /// (feature `test-hooks`, which only the tests' build turns on).
+    #[cfg(feature = "test-hooks")]
     #[arg(long, hide = true)]
     pub generation_delay_ms: Option<u64>,
 }
@@ -85,6 +87,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         selection: args.runs.or(args.shard).unwrap_or_default(),
         quiet: args.flags.quiet,
         timing: !args.flags.no_timing,
+        #[cfg(feature = "test-hooks")]
         generation_delay: args.generation_delay_ms.map(Duration::from_millis),
         trace: args.trace,
         checkpoint_interval: Duration::from_secs_f64(args.flags.checkpoint_secs),

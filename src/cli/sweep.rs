@@ -2,8 +2,8 @@
 //! parallel, scored against the paper; optionally only the best readings of
 //! an earlier sweep, on a fresh seed block (the confirmation).
 
-use crate::study::sweep::{run_sweep, score, Sweep, SweepOptions};
 use anyhow::{Context, Result};
+use nepso::study::sweep::{run_sweep, score, screen, Sweep, SweepOptions};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `nepso sweep`.
@@ -61,26 +61,11 @@ pub struct SweepArgs {
     pub quiet: bool,
 }
 
-/// The first `top` readings of an earlier `readings.csv` (ranked by fit
-/// there), plus `base`.
-fn top_readings(path: &Path, top: usize) -> Result<Vec<String>> {
-    let mut names = vec!["base".to_string()];
-    for name in crate::report::sweep::ranked_readings(path)? {
-        if names.len() > top {
-            break;
-        }
-        if !names.contains(&name) {
-            names.push(name);
-        }
-    }
-    Ok(names)
-}
-
 /// Run `nepso sweep`.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     let sw = Sweep::load_with(&args.sweep, args.seed, args.runs)?;
     let only = match &args.confirm {
-        Some(p) => Some(top_readings(p, args.top)?),
+        Some(p) => Some(score::confirm_readings(p, args.top)?),
         None if !args.readings.is_empty() => Some(args.readings.clone()),
         None => None,
     };
@@ -92,13 +77,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let name = sw.spec.name.clone().unwrap_or_else(|| "sweep".into());
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("results").join(&name));
+    let out = args.out.clone().unwrap_or_else(|| sw.default_out());
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    crate::experiment::install_interrupt_handler();
+    nepso::experiment::install_interrupt_handler();
     if sw.spec.folders {
         return folder_sweep(&sw, &out, only, args);
     }
@@ -111,13 +92,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     };
     let res = run_sweep(&sw, &opts)?;
     let scores = score::score(&res, &sw.spec)?;
-    let write = |file: &str, text: String| -> Result<()> {
-        let p = out.join(file);
-        std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))
-    };
-    write("sweep.csv", score::sweep_csv(&res, &sw.spec, &scores))?;
-    write("readings.csv", score::readings_csv(&res, &sw.spec, &scores))?;
-    write("sensitivity.csv", score::sensitivity_csv(&res, &scores))?;
+    score::write_files(&out, &res, &sw.spec, &scores)?;
     std::fs::copy(&args.sweep, out.join("sweep.toml"))
         .with_context(|| format!("copying {}", args.sweep.display()))?;
     let rate = res.readings.len() as f64 / res.seconds.max(1e-9);
@@ -147,39 +122,15 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
 /// `nepso sweep` of a sweep with `folders = true`: every reading a scenario
 /// folder under `OUT/readings/`, round by round; then the score table.
 fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepArgs) -> Result<()> {
-    use crate::study::sweep::{folder_readings, run_folders, FolderOptions};
+    use nepso::study::sweep::{folder_readings, run_folders, FolderOptions};
     let readings = folder_readings(sw, out, only.as_deref())?;
     if args.estimate {
-        println!("{}", crate::study::sweep::estimate(&readings)?);
+        println!("{}", nepso::study::sweep::estimate(&readings)?);
         return Ok(());
     }
     if args.next_stage {
-        use crate::study::sweep::table11;
-        // The walk score needs every run's final best replayed.
-        let walk = sw.spec.rank_by == crate::study::sweep::RankBy::WalkShape;
-        let mut scores = Vec::new();
-        for r in &readings {
-            if let Some(s) = table11::score_reading(r, walk)? {
-                scores.push(s);
-            }
-        }
-        match sw.spec.rank_by {
-            crate::study::sweep::RankBy::WalkShape => {
-                use crate::study::sweep::{nepso_stages, table69};
-                // After the last stage the confirmation's cases are chosen
-                // by the Tables 6–9 fit too (the same fits as the table's).
-                if nepso_stages::last_stage_is_in(&readings) {
-                    let fits = table69::fits(sw, &readings, out, args.threads, !args.quiet)?;
-                    for s in &mut scores {
-                        s.table69_fit = fits.as_ref().and_then(|f| f.get(&s.reading).copied());
-                    }
-                }
-                print!("{}", nepso_stages::next_stage(&readings, &scores))
-            }
-            crate::study::sweep::RankBy::Table11Shape => {
-                print!("{}", table11::next_stage_cases(&readings, &scores, 10, 5))
-            }
-        }
+        let text = screen::next_stage(sw, &readings, out, args.threads, !args.quiet)?;
+        print!("{text}");
         return Ok(());
     }
     std::fs::copy(&args.sweep, out.join("sweep.toml"))
@@ -203,113 +154,32 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
         }
     }
     match &sw.spec.adoption {
-        Some(spec) => crate::study::sweep::adoption::write_all(
-            sw,
-            spec,
-            &readings,
-            out,
-            args.threads,
-            !args.quiet,
-        ),
-        None => write_table11(sw, out, &readings, args),
-    }
-}
-
-/// How many readings the Table 11 figure shows.
-const FIGURE_TOP: usize = 12;
-
-/// The figures' title says which readings they show: all of them, or the
-/// best [`FIGURE_TOP`] of how many.
-fn shown(readings: usize) -> String {
-    if readings <= FIGURE_TOP {
-        format!("its {readings} readings")
-    } else {
-        format!("best {FIGURE_TOP} of {readings} readings")
-    }
-}
-
-/// The Table 11 score of the finished runs: `<out>.csv` (one row per
-/// reading and method, in rank order), `<out>-power.csv` and the figure
-/// `<out>-eq28.svg/.png` (with the walk ranking also `<out>-walks.svg/.png`
-/// and the Fig. 17 folder `<out>-fig17/`); the ranking as Markdown on stdout.
-fn write_table11(
-    sw: &Sweep,
-    out: &Path,
-    readings: &[crate::study::sweep::FolderReading],
-    args: &SweepArgs,
-) -> Result<()> {
-    use crate::study::sweep::{table11, table69};
-    let mut scores = Vec::new();
-    for r in readings {
-        if let Some(s) = table11::score_reading(r, true)? {
-            scores.push(s);
+        Some(spec) => {
+            let a = nepso::study::sweep::adoption::write_all(
+                sw,
+                spec,
+                &readings,
+                out,
+                args.threads,
+                !args.quiet,
+            )?;
+            print!("{}", nepso::report::adoption::markdown(&a));
+            eprintln!(
+                "adoption: {} -> {}.csv, -power.csv, -functions.csv, -context.csv, -eq28, \
+                 -walks, -fig17/",
+                a.decision().sentence(&spec.first, &spec.second),
+                out.display()
+            );
+        }
+        None => {
+            let (scores, note) =
+                screen::write_screen(sw, out, &readings, args.threads, !args.quiet)?;
+            print!(
+                "{}",
+                nepso::report::table11::table_markdown(&scores, sw.spec.rank_by)
+            );
+            eprintln!("{note}");
         }
     }
-    if let Some(fits) = table69::fits(sw, readings, out, args.threads, !args.quiet)? {
-        for s in &mut scores {
-            s.table69_fit = fits.get(&s.reading).copied();
-        }
-    }
-    let table = PathBuf::from(format!("{}.csv", out.display()));
-    let rank = sw.spec.rank_by;
-    crate::experiment::store::write_atomic(&table, table11::table_csv(&scores, rank).as_bytes())?;
-    let power = PathBuf::from(format!("{}-power.csv", out.display()));
-    let seeds = sw.spec.runs.unwrap_or(1);
-    crate::experiment::store::write_atomic(&power, table11::power_csv(seeds).as_bytes())?;
-    let figure = PathBuf::from(format!("{}-eq28", out.display()));
-    crate::plot::eq28_rates(
-        &figure,
-        &format!(
-            "{}: eq. 28 rate per method, {}",
-            sw.spec.name.as_deref().unwrap_or("sweep"),
-            shown(scores.len())
-        ),
-        &table11::rate_groups(&scores, FIGURE_TOP, rank),
-    )?;
-    if rank == crate::study::sweep::RankBy::WalkShape {
-        // The walk counts that rank the readings, drawn like eq. 28's.
-        crate::plot::rate_bars(
-            &PathBuf::from(format!("{}-walks", out.display())),
-            &format!(
-                "{}: walk rate per method, {}",
-                sw.spec.name.as_deref().unwrap_or("sweep"),
-                shown(scores.len())
-            ),
-            &format!(
-                "fraction of runs whose final best walks (eq. 28, torso_x + S_max >= {} m; \
-                 95 % Wilson interval)",
-                table11::WALK_METRES
-            ),
-            &table11::walk_groups(&scores, FIGURE_TOP, rank),
-        )?;
-        // Fig. 17 of `base` and of the best readings.
-        let dir = PathBuf::from(format!("{}-fig17", out.display()));
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let order = table11::ranking(&scores, rank);
-        let names: Vec<&str> = std::iter::once("base")
-            .chain(
-                order
-                    .iter()
-                    .take(FIGURE_TOP)
-                    .map(|&i| scores[i].reading.as_str()),
-            )
-            .collect();
-        for r in readings
-            .iter()
-            .filter(|r| names.contains(&r.spec.name.as_str()))
-        {
-            let stem = dir.join(r.spec.name.replace(['/', '\\'], "_"));
-            table11::reading_figure(r, &stem)?;
-        }
-    }
-    print!("{}", crate::report::table11::table_markdown(&scores, rank));
-    eprintln!(
-        "{} of {} readings have finished runs -> {}, {} and {}.svg/.png",
-        scores.len(),
-        readings.len(),
-        table.display(),
-        power.display(),
-        figure.display()
-    );
     Ok(())
 }

@@ -6,10 +6,10 @@
 
 use super::best_params::{self, BestParams};
 use super::curves;
+use super::gaits::{self, slug, write_gait};
 use super::setup::Experiment;
 use super::store::{self, CurveRow, OutDir, RunRecord};
 use super::summary::{self, Summary, SummaryRow};
-use crate::biped::{BipedProblem, Trajectory};
 use crate::optim::Direction;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
@@ -95,7 +95,7 @@ pub fn write_all(
         if !best_params::holds_robustness_of(&path, &text) {
             store::write_atomic(&path, text.as_bytes())?;
         }
-        let gaits = dir.join("gaits");
+        let gaits = dir.join(gaits::DIR);
         std::fs::create_dir_all(&gaits).with_context(|| format!("creating {}", gaits.display()))?;
         for rec in best.iter().flatten() {
             if let Some(bs) = &rec.best {
@@ -105,36 +105,6 @@ pub fn write_all(
         }
     }
     Ok(summary)
-}
-
-/// Evaluate `params` once more, write its trajectory CSV and gait picture
-/// into `dir` (files named `<stem>-trajectory.csv`, `<stem>-gait.svg`/png).
-pub fn write_gait(problem: &BipedProblem, params: &[f64], dir: &Path, stem: &str) -> Result<()> {
-    let mut traj = Trajectory::default();
-    let o = problem.outcome_in_process(params, Some(&mut traj));
-    std::fs::create_dir_all(dir)?;
-    let f = std::fs::File::create(dir.join(format!("{stem}-trajectory.csv")))?;
-    traj.write_csv(std::io::BufWriter::new(f), 10)?;
-    let title = format!("{stem}: {} fitness {:.3}", o.tag, o.value);
-    crate::plot::gait::render_gait(
-        &traj,
-        &problem.config().model,
-        &dir.join(format!("{stem}-gait")),
-        &title,
-    )
-}
-
-/// A file-name-safe form of a method label (`Canonical PSO` -> `canonical-pso`).
-pub fn slug(name: &str) -> String {
-    let mut s = String::new();
-    for c in name.chars() {
-        if c.is_ascii_alphanumeric() {
-            s.push(c.to_ascii_lowercase());
-        } else if !s.ends_with('-') {
-            s.push('-');
-        }
-    }
-    s.trim_matches('-').to_string()
 }
 
 fn final_best(r: &RunRecord) -> f64 {
@@ -354,15 +324,4 @@ pub fn format_table(summary: &Summary) -> String {
         );
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn slugs() {
-        assert_eq!(slug("Canonical PSO"), "canonical-pso");
-        assert_eq!(slug("PSO variant 3 (Gaussian)"), "pso-variant-3-gaussian");
-    }
 }

@@ -64,8 +64,9 @@ pub struct RunOptions {
     /// generation). A resume from an older checkpoint recomputes the lost
     /// generations exactly, so this trades only redone work for less I/O.
     pub checkpoint_interval: Duration,
-    /// Sleep this long after every generation (a test hook: makes a tiny
-    /// search slow enough to be killed mid-way).
+    /// Sleep this long after every generation (a test hook, feature
+    /// `test-hooks`: makes a tiny search slow enough to be killed mid-way).
+    #[cfg(feature = "test-hooks")]
     pub generation_delay: Option<Duration>,
     /// Trace the swarm's internals per generation into `trace.csv`
     /// ([`super::trace`]); changes no other output.
@@ -88,6 +89,7 @@ impl RunOptions {
             quiet: true,
             timing: true,
             checkpoint_interval: Duration::ZERO,
+            #[cfg(feature = "test-hooks")]
             generation_delay: None,
             trace: false,
         }
@@ -256,15 +258,19 @@ fn run_job(
             store::save(&ckpt_path, &ck)?;
             last_save = Instant::now();
         }
-        if let Some(d) = opts.generation_delay {
-            std::thread::sleep(d);
-        }
+        generation_delay(opts);
     }
     finish_job(out, job, ck, &ckpt_path)?;
-    if let Some(d) = opts.generation_delay {
+    generation_delay(opts);
+    Ok(())
+}
+
+/// The test hook's sleep after a generation (nothing without it).
+fn generation_delay(_opts: &RunOptions) {
+    #[cfg(feature = "test-hooks")]
+    if let Some(d) = _opts.generation_delay {
         std::thread::sleep(d);
     }
-    Ok(())
 }
 
 /// A job's checkpoint, checked to be this job's, or its fresh start.

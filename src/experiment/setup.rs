@@ -97,12 +97,21 @@ impl Experiment {
             })?;
             solvers.push(solver);
         }
-        Ok(Self::from_parts(loaded, problem, solvers))
+        Ok(Self::assemble(loaded, problem, solvers))
     }
 
-    /// Assemble an experiment from already-built parts (tests use this with
-    /// their own solvers).
+    /// Assemble an experiment from already-built parts, with solvers of the
+    /// caller's own. A test hook (feature `test-hooks`).
+    #[cfg(feature = "test-hooks")]
     pub fn from_parts(
+        loaded: LoadedScenario,
+        problem: ProblemInstance,
+        solvers: Vec<Box<dyn Solver>>,
+    ) -> Self {
+        Self::assemble(loaded, problem, solvers)
+    }
+
+    fn assemble(
         loaded: LoadedScenario,
         problem: ProblemInstance,
         solvers: Vec<Box<dyn Solver>>,

@@ -267,6 +267,8 @@ pub fn set_rand_seed(seed: u64) {
 
 /// Send a message through ODE's own `dMessage` path (for tests of the
 /// routing: the text must come back from [`take_messages`], not stderr).
+/// A test hook (feature `test-hooks`).
+#[cfg(any(test, feature = "test-hooks"))]
 pub fn emit_test_message(code: i32, text: &str) {
     init();
     let c = std::ffi::CString::new(text.replace('\0', " ")).expect("NULs replaced");

@@ -81,10 +81,11 @@ pub use body::{Axis, BodyHandle, Mass, Rotation};
 pub use contact::{SurfaceParams, MAX_CONTACTS_PER_PAIR};
 pub use error::{OdeError, Quantity, StepError};
 pub use geom::GeomHandle;
+#[cfg(any(test, feature = "test-hooks"))]
+pub use init::emit_test_message;
 pub(crate) use init::{after_fork_in_child, set_fatal_text_fd, EvaluationState};
 pub use init::{
-    emit_test_message, init, rand_seed, set_rand_seed, take_messages, MessageKind, OdeMessage,
-    MESSAGES_KEPT,
+    init, rand_seed, set_rand_seed, take_messages, MessageKind, OdeMessage, MESSAGES_KEPT,
 };
 pub use joint::{
     FixedHandle, HingeHandle, JointHandle, JointParam, UniversalAxis, UniversalHandle,

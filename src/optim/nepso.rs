@@ -327,9 +327,9 @@ impl Repository {
     }
 
     /// [`Repository::estimate_many`] without run-time dispatch (the portable
-    /// copy). Public so that a test can check that every copy gives the same
-    /// bits.
-    #[doc(hidden)]
+    /// copy), so that a test can check that every copy gives the same bits.
+    /// A test hook (feature `test-hooks`).
+    #[cfg(any(test, feature = "test-hooks"))]
     pub fn estimate_many_portable(
         &self,
         samples: &[f64],
@@ -347,7 +347,8 @@ impl Repository {
     /// [`Repository::estimate_many`] from every copy this CPU can run
     /// (portable, AVX2, AVX-512), each with its name, so that a test can
     /// check that they give the same bits whatever the machine's own copy.
-    #[doc(hidden)]
+    /// A test hook (feature `test-hooks`).
+    #[cfg(any(test, feature = "test-hooks"))]
     pub fn estimate_many_every_copy(
         &self,
         samples: &[f64],

@@ -119,13 +119,16 @@ impl Draws for WideStream<'_> {
 }
 
 /// A fixed, cycling stream of numbers for tests: both `uniform01` and
-/// `abs_normal` return the next value of the list.
+/// `abs_normal` return the next value of the list. A test hook (feature
+/// `test-hooks`).
+#[cfg(any(test, feature = "test-hooks"))]
 #[derive(Debug, Clone)]
 pub struct FixedDraws {
     values: Vec<f64>,
     next: usize,
 }
 
+#[cfg(any(test, feature = "test-hooks"))]
 impl FixedDraws {
     /// A stream that cycles through `values` (must be non-empty).
     pub fn new(values: Vec<f64>) -> Self {
@@ -139,6 +142,7 @@ impl FixedDraws {
     }
 }
 
+#[cfg(any(test, feature = "test-hooks"))]
 impl Draws for FixedDraws {
     fn uniform01(&mut self) -> f64 {
         self.take()

@@ -10,9 +10,8 @@
 //! * [`format`](mod@format): 4-significant-digit numbers and ranks with ties;
 //! * [`markdown`]: the per-folder tables and the cross-tables;
 //! * [`sweep`]: the tables of a `nepso sweep` folder (`--sweep`);
-//! * [`cli`]: the subcommand's arguments.
 
-pub mod cli;
+pub mod adoption;
 pub mod format;
 pub mod load;
 pub mod markdown;

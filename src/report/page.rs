@@ -7,9 +7,10 @@
 //! `results/REPORT.md`.
 
 use super::format::sig4;
-use super::load::{load_folder, CsvTable, FolderResult};
+use super::load::{load_folder, FolderResult};
 use super::verdicts::{verdicts, verdicts_markdown};
 use crate::experiment::budget::budget_line;
+use crate::experiment::curves;
 use crate::experiment::LoadedScenario;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
@@ -46,22 +47,24 @@ fn folder_budget(dir: &Path) -> Result<Option<String>> {
 
 /// Per method: runs whose final best is in eq. 28, from `curves.csv`.
 fn eq28_counts(dir: &Path) -> Result<Vec<(String, usize, usize)>> {
-    let path = dir.join("curves.csv");
+    let path = dir.join(curves::FILE);
     if !path.is_file() {
         return Ok(Vec::new());
     }
-    let t = CsvTable::load(&path)?;
-    if t.col("branch").is_err() {
+    let rows = curves::read(&path)?;
+    if rows.first().is_none_or(|r| r.branch.is_none()) {
         return Ok(Vec::new());
     }
     // The last row of each (method, run) is its final best.
-    let mut last: Vec<(String, String, String)> = Vec::new();
-    for r in &t.rows {
-        let (m, run) = (t.text(r, "method"), t.text(r, "run"));
-        let b = t.text(r, "branch").to_string();
-        match last.iter_mut().find(|(a, b2, _)| a == m && b2 == run) {
+    let mut last: Vec<(String, usize, String)> = Vec::new();
+    for r in rows {
+        let b = r.branch.unwrap_or_default();
+        match last
+            .iter_mut()
+            .find(|(m, run, _)| *m == r.method && *run == r.run)
+        {
             Some(e) => e.2 = b,
-            None => last.push((m.to_string(), run.to_string(), b)),
+            None => last.push((r.method, r.run, b)),
         }
     }
     let mut out: Vec<(String, usize, usize)> = Vec::new();
@@ -247,4 +250,22 @@ pub fn links(page: &str) -> Vec<String> {
         .filter_map(|rest| rest.split(')').next())
         .map(String::from)
         .collect()
+}
+
+/// Write `results/REPORT.md` for every results folder under `results`;
+/// returns its path.
+pub fn write_page(results: &std::path::Path) -> Result<PathBuf> {
+    let folders = find_folders(results)?;
+    let text = page(
+        "The committed results",
+        "Every output folder of `nepso run` or `nepso merge` in the project, written by `nepso report --page`: \
+         its budget against the paper's, its table, its convergence figure and its best gaits. \
+         The studies behind the verdicts are in docs/study-numerical.md and docs/study-cpg.md.",
+        &folders,
+        results,
+        results,
+    )?;
+    let path = results.join("REPORT.md");
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+    Ok(path)
 }

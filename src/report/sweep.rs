@@ -10,7 +10,7 @@
 
 use super::format::sig4;
 use super::load::CsvTable as Table;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -25,15 +25,6 @@ fn p_cell(s: &str) -> String {
         Ok(p) => format!("{p:.3}"),
         Err(_) => "–".into(),
     }
-}
-
-/// The reading names of a `readings.csv`, best fit first (its order).
-pub fn ranked_readings(path: &Path) -> Result<Vec<String>> {
-    let t = Table::load(path)?;
-    let c = t
-        .col("reading")
-        .with_context(|| path.display().to_string())?;
-    Ok(t.rows.into_iter().map(|mut r| r.swap_remove(c)).collect())
 }
 
 /// The Markdown of one sweep folder: the `top` best readings.
@@ -234,4 +225,37 @@ pub fn sensitivity_markdown(dir: &Path) -> Result<String> {
     }
     s.push('\n');
     Ok(s)
+}
+
+/// `nepso report --sweep`: for each folder, its `top` best readings, the
+/// cells of `base` and of the best reading, and (if written) the
+/// sensitivity.
+pub fn folders_markdown(dirs: &[std::path::PathBuf], top: usize) -> Result<String> {
+    let mut text = String::new();
+    for d in dirs {
+        text.push_str(&sweep_markdown(d, top)?);
+        let best = best_reading(d)?;
+        text.push_str(&format!(
+            "Cells of `base` and the best reading (rank 1) in {}:\n\n",
+            d.display()
+        ));
+        text.push_str(&cells_markdown(d, "base", &best)?);
+        if d.join("sensitivity.csv").exists() {
+            text.push_str(&format!("Sensitivity in {}:\n\n", d.display()));
+            text.push_str(&sensitivity_markdown(d)?);
+        }
+    }
+    Ok(text)
+}
+
+/// The reading ranked first in a sweep folder's `readings.csv`.
+fn best_reading(dir: &std::path::Path) -> Result<String> {
+    let p = dir.join("readings.csv");
+    match crate::study::sweep::score::ranked_readings(&p)?
+        .into_iter()
+        .next()
+    {
+        Some(r) => Ok(r),
+        None => anyhow::bail!("{}: no readings", p.display()),
+    }
 }

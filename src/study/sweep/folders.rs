@@ -540,6 +540,7 @@ fn run_slice(r: &FolderReading, run: usize, threads: usize) -> Result<RunOutcome
         quiet: true,
         timing: true,
         checkpoint_interval: Duration::ZERO,
+        #[cfg(feature = "test-hooks")]
         generation_delay: None,
         trace: false,
     };

@@ -35,6 +35,7 @@ pub mod expand;
 pub mod folders;
 pub mod nepso_stages;
 pub mod score;
+pub mod screen;
 pub mod spec;
 pub mod table11;
 pub mod table69;

@@ -21,8 +21,9 @@ use super::expand::value_text;
 use super::spec::{Claim, SweepSection};
 use crate::experiment::csv_text::field as csv_field;
 use crate::stats::{paired, Describe, Paired};
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
+use std::path::Path;
 
 /// The evaluation of one reading.
 #[derive(Debug, Clone, PartialEq)]
@@ -325,4 +326,53 @@ pub fn sensitivity_csv(res: &SweepResults, scores: &[ReadingScore]) -> String {
         }
     }
     s
+}
+/// The reading names of a `readings.csv` (written by [`readings_csv`]),
+/// best fit first (its order).
+pub fn ranked_readings(path: &Path) -> Result<Vec<String>> {
+    let mut rd =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let c = rd
+        .headers()?
+        .iter()
+        .position(|h| h == "reading")
+        .with_context(|| format!("{}: no column `reading`", path.display()))?;
+    let mut out = Vec::new();
+    for (i, rec) in rd.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: line {}", path.display(), i + 2))?;
+        out.push(rec.get(c).unwrap_or("").to_string());
+    }
+    Ok(out)
+}
+
+/// The confirmation's readings (`nepso sweep --confirm`): `base`, then the
+/// first `top` readings of an earlier `readings.csv` (ranked by fit there).
+pub fn confirm_readings(path: &Path, top: usize) -> Result<Vec<String>> {
+    let mut names = vec!["base".to_string()];
+    for name in ranked_readings(path)? {
+        if names.len() > top {
+            break;
+        }
+        if !names.contains(&name) {
+            names.push(name);
+        }
+    }
+    Ok(names)
+}
+
+/// Write an in-memory sweep's tables into `out`: `sweep.csv`,
+/// `readings.csv` and `sensitivity.csv`.
+pub fn write_files(
+    out: &Path,
+    res: &SweepResults,
+    spec: &SweepSection,
+    scores: &[ReadingScore],
+) -> Result<()> {
+    let write = |file: &str, text: String| -> Result<()> {
+        let p = out.join(file);
+        std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))
+    };
+    write("sweep.csv", sweep_csv(res, spec, scores))?;
+    write("readings.csv", readings_csv(res, spec, scores))?;
+    write("sensitivity.csv", sensitivity_csv(res, scores))
 }

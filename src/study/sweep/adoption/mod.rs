@@ -239,8 +239,8 @@ pub fn score(
     })
 }
 
-/// Write the adoption's files beside `out` and its summary as Markdown on
-/// stdout.
+/// Write the adoption's files beside `out`; returns what they show (its
+/// summary as Markdown is [`crate::report::adoption::markdown`]).
 pub fn write_all(
     sweep: &Sweep,
     spec: &AdoptionSpec,
@@ -248,7 +248,7 @@ pub fn write_all(
     out: &Path,
     threads: Option<usize>,
     progress: bool,
-) -> Result<()> {
+) -> Result<Adoption> {
     let a = score(sweep, spec, readings, out, threads, progress)?;
     let file = |suffix: &str| PathBuf::from(format!("{}{suffix}", out.display()));
     let write = |suffix: &str, text: String| {
@@ -259,13 +259,7 @@ pub fn write_all(
     write("-functions.csv", tables::functions_csv(&a))?;
     write("-context.csv", tables::context_csv(&a))?;
     tables::figures(&a, readings, out)?;
-    print!("{}", tables::markdown(&a));
-    eprintln!(
-        "adoption: {} -> {}.csv, -power.csv, -functions.csv, -context.csv, -eq28, -walks, -fig17/",
-        a.decision().sentence(&spec.first, &spec.second),
-        out.display()
-    );
-    Ok(())
+    Ok(a)
 }
 
 #[cfg(test)]

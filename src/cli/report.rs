@@ -1,7 +1,7 @@
 //! `nepso report DIR... [--out FILE]`.
 
-use super::{load_folder, render, ReportOptions};
 use anyhow::{Context, Result};
+use nepso::report::{self, load_folder, render, ReportOptions};
 use std::path::PathBuf;
 
 /// Arguments of `nepso report`.
@@ -44,36 +44,23 @@ pub struct ReportArgs {
 /// Run `nepso report`.
 pub fn report(args: &ReportArgs) -> Result<()> {
     if let Some(results) = &args.verdicts {
-        let v = super::verdicts::verdicts(results)?;
-        return write_out(args, &super::verdicts::verdicts_markdown(&v, ""));
+        let v = report::verdicts::verdicts(results)?;
+        return write_out(args, &report::verdicts::verdicts_markdown(&v, ""));
     }
     if let Some(results) = &args.page {
-        let path = write_page(results)?;
+        let path = report::page::write_page(results)?;
         eprintln!("wrote {}", path.display());
         return Ok(());
     }
     if args.walks {
         let mut rows = Vec::new();
         for d in &args.dirs {
-            rows.extend(crate::study::walks::folder_walks(d)?);
+            rows.extend(nepso::study::walks::folder_walks(d)?);
         }
-        return write_out(args, &crate::report::walks::walks_markdown(&rows));
+        return write_out(args, &report::walks::walks_markdown(&rows));
     }
     if args.sweep {
-        let mut text = String::new();
-        for d in &args.dirs {
-            text.push_str(&super::sweep::sweep_markdown(d, args.top)?);
-            let best = best_reading(d)?;
-            text.push_str(&format!(
-                "Cells of `base` and the best reading (rank 1) in {}:\n\n",
-                d.display()
-            ));
-            text.push_str(&super::sweep::cells_markdown(d, "base", &best)?);
-            if d.join("sensitivity.csv").exists() {
-                text.push_str(&format!("Sensitivity in {}:\n\n", d.display()));
-                text.push_str(&super::sweep::sensitivity_markdown(d)?);
-            }
-        }
+        let text = report::sweep::folders_markdown(&args.dirs, args.top)?;
         return write_out(args, &text);
     }
     let folders = args
@@ -89,37 +76,10 @@ pub fn report(args: &ReportArgs) -> Result<()> {
     write_out(args, &text)
 }
 
-/// Write `results/REPORT.md` for every results folder under `results`;
-/// returns its path.
-pub fn write_page(results: &std::path::Path) -> Result<PathBuf> {
-    let folders = super::page::find_folders(results)?;
-    let text = super::page::page(
-        "The committed results",
-        "Every output folder of `nepso run` or `nepso merge` in the project, written by `nepso report --page`: \
-         its budget against the paper's, its table, its convergence figure and its best gaits. \
-         The studies behind the verdicts are in docs/study-numerical.md and docs/study-cpg.md.",
-        &folders,
-        results,
-        results,
-    )?;
-    let path = results.join("REPORT.md");
-    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
-    Ok(path)
-}
-
 fn write_out(args: &ReportArgs, text: &str) -> Result<()> {
     match &args.out {
         Some(p) => std::fs::write(p, text).with_context(|| format!("writing {}", p.display()))?,
         None => print!("{text}"),
     }
     Ok(())
-}
-
-/// The reading ranked first in a sweep folder's `readings.csv`.
-fn best_reading(dir: &std::path::Path) -> Result<String> {
-    let p = dir.join("readings.csv");
-    match super::sweep::ranked_readings(&p)?.into_iter().next() {
-        Some(r) => Ok(r),
-        None => anyhow::bail!("{}: no readings", p.display()),
-    }
 }
