@@ -210,6 +210,22 @@ pub struct LoadedScenario {
     pub scenario: Scenario,
 }
 
+/// The table of a scenario that holds the interpretation options.
+pub const INTERPRETATION: &str = "interpretation";
+
+/// The dotted key path of option `o` in a scenario
+/// (`interpretation.bandwidth_h`), as sweep files and error messages spell
+/// it: the one place where an option's name becomes a TOML key.
+pub fn option_path(o: crate::optim::OptionName) -> String {
+    format!("{INTERPRETATION}.{}", o.name())
+}
+
+/// The dotted key path of field `field` of the methods selected by
+/// `selector` (an algorithm or a method label): `methods.nepso.k`.
+pub fn method_path(selector: &str, field: &str) -> String {
+    format!("methods.{selector}.{field}")
+}
+
 /// The folder under which runs and sweeps write by default, each into
 /// its own `<name>/`.
 pub const RESULTS: &str = "results";

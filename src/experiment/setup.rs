@@ -1,9 +1,9 @@
 //! From a validated scenario to the objects a run needs: the problem and one
 //! solver per method.
 
-use super::scenario::{LoadedScenario, ProblemKind, Scenario, ScenarioError};
+use super::scenario::{LoadedScenario, ProblemKind, Scenario, ScenarioError, INTERPRETATION};
 use crate::biped::{BipedError, BipedProblem};
-use crate::optim::{build_solver, Problem, Solver};
+use crate::optim::{build_solver, ConfigField, Problem, Solver};
 
 /// The problem of a scenario.
 pub enum ProblemInstance {
@@ -86,13 +86,15 @@ impl Experiment {
         for (i, m) in s.methods.iter().enumerate() {
             let solver = build_solver(m, &s.interpretation).map_err(|e| {
                 // Option errors are about the shared [interpretation] table.
-                match e.field.strip_prefix("interpretation.") {
-                    Some(key) => loaded.error(
-                        "interpretation",
-                        key,
+                match e.field {
+                    ConfigField::Option(o) => loaded.error(
+                        INTERPRETATION,
+                        o.name(),
                         format!("{} (checked for method `{}`)", e.message, m.name),
                     ),
-                    None => loaded.error(&format!("methods[{i}]"), &e.field, e.message.clone()),
+                    ConfigField::Method(f) => {
+                        loaded.error(&format!("methods[{i}]"), f, e.message.clone())
+                    }
                 }
             })?;
             solvers.push(solver);

@@ -6,11 +6,49 @@
 use super::cmaes::CmaEs;
 use super::config::{Algorithm, MethodConfig};
 use super::limits;
-use super::options::{SwarmOptions, Topology};
+use super::options::{OptionName, SwarmOptions, Topology};
 use super::random_search::RandomSearch;
 use super::rules::Rule;
 use super::solver::Solver;
 use super::swarm::SwarmSolver;
+
+/// What a [`ConfigError`] is about: a field of the method, or one of the
+/// interpretation options it runs with (by its typed name: where a scenario
+/// spells it is the scenario layer's business).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConfigField {
+    /// A field of [`MethodConfig`] (`swarm`, `alpha`, ...).
+    Method(&'static str),
+    /// An interpretation option.
+    Option(OptionName),
+}
+
+impl std::fmt::Display for ConfigField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ConfigField::Method(name) => f.write_str(name),
+            ConfigField::Option(o) => f.write_str(o.name()),
+        }
+    }
+}
+
+impl From<&'static str> for ConfigField {
+    fn from(name: &'static str) -> Self {
+        ConfigField::Method(name)
+    }
+}
+
+impl From<OptionName> for ConfigField {
+    fn from(o: OptionName) -> Self {
+        ConfigField::Option(o)
+    }
+}
+
+impl PartialEq<&str> for ConfigField {
+    fn eq(&self, other: &&str) -> bool {
+        self.to_string() == *other
+    }
+}
 
 /// A configuration error that names the field and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -19,16 +57,20 @@ pub struct ConfigError {
     /// The method label.
     pub method: String,
     /// The offending field.
-    pub field: String,
+    pub field: ConfigField,
     /// What was wrong and what is allowed.
     pub message: String,
 }
 
 /// A [`ConfigError`] about `field` of `method`.
-pub fn err(method: &MethodConfig, field: &str, message: impl Into<String>) -> ConfigError {
+pub fn err(
+    method: &MethodConfig,
+    field: impl Into<ConfigField>,
+    message: impl Into<String>,
+) -> ConfigError {
     ConfigError {
         method: method.name.clone(),
-        field: field.to_string(),
+        field: field.into(),
         message: message.into(),
     }
 }
@@ -44,7 +86,7 @@ pub fn got(x: f64) -> String {
 }
 
 /// A required positive finite float.
-fn need_f64(m: &MethodConfig, field: &str, v: Option<f64>) -> Result<f64, ConfigError> {
+fn need_f64(m: &MethodConfig, field: &'static str, v: Option<f64>) -> Result<f64, ConfigError> {
     match v {
         None => Err(err(
             m,
@@ -64,7 +106,11 @@ fn need_f64(m: &MethodConfig, field: &str, v: Option<f64>) -> Result<f64, Config
     }
 }
 
-fn need_usize(m: &MethodConfig, field: &str, v: Option<usize>) -> Result<usize, ConfigError> {
+fn need_usize(
+    m: &MethodConfig,
+    field: &'static str,
+    v: Option<usize>,
+) -> Result<usize, ConfigError> {
     match v {
         None => Err(err(
             m,
@@ -82,7 +128,7 @@ fn need_usize(m: &MethodConfig, field: &str, v: Option<usize>) -> Result<usize, 
 
 /// Parameters that the algorithm does not use are an error, so that a typo
 /// such as `alpha` on canonical PSO does not silently do nothing.
-fn forbid<T>(m: &MethodConfig, field: &str, v: &Option<T>) -> Result<(), ConfigError> {
+fn forbid<T>(m: &MethodConfig, field: &'static str, v: &Option<T>) -> Result<(), ConfigError> {
     if v.is_some() {
         Err(err(
             m,
@@ -99,14 +145,14 @@ pub fn validate_options(method: &MethodConfig, o: &SwarmOptions) -> Result<(), C
     if !(o.bandwidth_h.is_finite() && o.bandwidth_h > 0.0) {
         return Err(err(
             method,
-            "interpretation.bandwidth_h",
+            OptionName::BandwidthH,
             format!("{}; allowed: a finite number > 0", got(o.bandwidth_h)),
         ));
     }
     if o.topology == Topology::Ring && o.ring_radius == 0 {
         return Err(err(
             method,
-            "interpretation.ring_radius",
+            OptionName::RingRadius,
             "got 0; allowed: an integer >= 1",
         ));
     }
@@ -260,7 +306,7 @@ mod tests {
         let m = MethodConfig::table5(Algorithm::Nepso);
         assert_eq!(
             build_solver(&m, &o).err().unwrap().field,
-            "interpretation.bandwidth_h"
+            ConfigField::Option(OptionName::BandwidthH)
         );
         for a in Algorithm::ALL {
             assert!(build_solver(&MethodConfig::table5(a), &SwarmOptions::default()).is_ok());

@@ -56,9 +56,9 @@ pub mod solver;
 pub mod start;
 pub mod swarm;
 
-pub use build::{build_solver, ConfigError};
+pub use build::{build_solver, ConfigError, ConfigField};
 pub use config::{Algorithm, MethodConfig};
-pub use options::SwarmOptions;
+pub use options::{OptionName, SwarmOptions};
 pub use problem::{Bounds, BoundsError, Direction, Evaluation, Problem};
 pub use profile::{InterpretationSpec, Profile};
 pub use solver::{run_to_end, BestSoFar, InnerState, Progress, Solver, SolverState};

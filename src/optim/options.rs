@@ -222,6 +222,88 @@ pub struct SwarmOptions {
     pub update: UpdateOrder,
 }
 
+/// A field of [`SwarmOptions`], by name: what an option error is about. The
+/// optimiser knows its options by these names only; the scenario layer
+/// spells them as keys of its `[interpretation]` table
+/// (`crate::experiment::scenario::option_path` with the `cli` feature).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum OptionName {
+    /// [`SwarmOptions::bounds`].
+    Bounds,
+    /// [`SwarmOptions::velocity_clamp`].
+    VelocityClamp,
+    /// [`SwarmOptions::topology`].
+    Topology,
+    /// [`SwarmOptions::ring_radius`].
+    RingRadius,
+    /// [`SwarmOptions::random_draw`].
+    RandomDraw,
+    /// [`SwarmOptions::initial_velocity`].
+    InitialVelocity,
+    /// [`SwarmOptions::initial_swarm`].
+    InitialSwarm,
+    /// [`SwarmOptions::bandwidth`].
+    Bandwidth,
+    /// [`SwarmOptions::bandwidth_h`].
+    BandwidthH,
+    /// [`SwarmOptions::sampling`].
+    Sampling,
+    /// [`SwarmOptions::e_best`].
+    EBest,
+    /// [`SwarmOptions::when_full`].
+    WhenFull,
+    /// [`SwarmOptions::nepso_rule`].
+    NepsoRule,
+    /// [`SwarmOptions::update`].
+    Update,
+}
+
+impl OptionName {
+    /// Every option, in [`SwarmOptions`]' field order.
+    pub const ALL: [OptionName; 14] = [
+        OptionName::Bounds,
+        OptionName::VelocityClamp,
+        OptionName::Topology,
+        OptionName::RingRadius,
+        OptionName::RandomDraw,
+        OptionName::InitialVelocity,
+        OptionName::InitialSwarm,
+        OptionName::Bandwidth,
+        OptionName::BandwidthH,
+        OptionName::Sampling,
+        OptionName::EBest,
+        OptionName::WhenFull,
+        OptionName::NepsoRule,
+        OptionName::Update,
+    ];
+
+    /// Its name as a field (and a serialised key) of [`SwarmOptions`].
+    pub fn name(self) -> &'static str {
+        match self {
+            OptionName::Bounds => "bounds",
+            OptionName::VelocityClamp => "velocity_clamp",
+            OptionName::Topology => "topology",
+            OptionName::RingRadius => "ring_radius",
+            OptionName::RandomDraw => "random_draw",
+            OptionName::InitialVelocity => "initial_velocity",
+            OptionName::InitialSwarm => "initial_swarm",
+            OptionName::Bandwidth => "bandwidth",
+            OptionName::BandwidthH => "bandwidth_h",
+            OptionName::Sampling => "sampling",
+            OptionName::EBest => "e_best",
+            OptionName::WhenFull => "when_full",
+            OptionName::NepsoRule => "nepso_rule",
+            OptionName::Update => "update",
+        }
+    }
+}
+
+impl std::fmt::Display for OptionName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 fn is_synchronous(u: &UpdateOrder) -> bool {
     *u == UpdateOrder::Synchronous
 }
@@ -259,6 +341,29 @@ impl SwarmOptions {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_option_names_are_the_fields_of_swarm_options() {
+        let o = SwarmOptions {
+            update: UpdateOrder::Asynchronous,
+            ..SwarmOptions::default()
+        };
+        let json = serde_json::to_value(&o).unwrap();
+        let keys: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let mut names: Vec<&str> = OptionName::ALL.iter().map(|o| o.name()).collect();
+        let mut sorted = keys.clone();
+        sorted.sort_unstable();
+        names.sort_unstable();
+        assert_eq!(
+            names, sorted,
+            "a field of SwarmOptions has no OptionName, or the reverse"
+        );
+    }
+
     use super::*;
 
     #[test]

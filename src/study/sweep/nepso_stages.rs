@@ -22,8 +22,9 @@ use super::folders::FolderReading;
 use super::spec::RankBy;
 use super::table11::{ranking, ReadingScore, TABLE69_FIT_MARK};
 use crate::experiment::budget::TABLE10_K;
+use crate::experiment::scenario::{method_path, option_path};
 use crate::optim::options::{Bandwidth, EBest, NepsoRule, Sampling, WhenFull};
-use crate::optim::{Algorithm, SwarmOptions};
+use crate::optim::{Algorithm, OptionName, SwarmOptions};
 use std::fmt::Write as _;
 
 /// How many stage-1 readings get the other bandwidths.
@@ -122,35 +123,21 @@ impl NepsoFields {
             "\n[[sweep.cases]]\nname = {}\n",
             toml::Value::from(self.name())
         );
-        let q = |v: String| toml::Value::from(v).to_string();
-        let _ = writeln!(
-            s,
-            "\"interpretation.sampling\" = {}",
-            q(label(&self.sampling))
-        );
-        let _ = writeln!(
-            s,
-            "\"interpretation.bandwidth\" = {}",
-            q(label(&self.bandwidth))
-        );
-        let _ = writeln!(
-            s,
-            "\"interpretation.bandwidth_h\" = {}",
-            toml::Value::Float(self.h)
-        );
-        let _ = writeln!(s, "\"interpretation.e_best\" = {}", q(label(&self.e_best)));
-        let _ = writeln!(
-            s,
-            "\"interpretation.when_full\" = {}",
-            q(label(&self.when_full))
-        );
-        let _ = writeln!(
-            s,
-            "\"interpretation.nepso_rule\" = {}",
-            q(label(&self.rule))
-        );
+        let text = |v: String| toml::Value::from(v);
+        let fields = [
+            (OptionName::Sampling, text(label(&self.sampling))),
+            (OptionName::Bandwidth, text(label(&self.bandwidth))),
+            (OptionName::BandwidthH, toml::Value::Float(self.h)),
+            (OptionName::EBest, text(label(&self.e_best))),
+            (OptionName::WhenFull, text(label(&self.when_full))),
+            (OptionName::NepsoRule, text(label(&self.rule))),
+        ];
+        for (o, v) in fields {
+            let _ = writeln!(s, "{} = {v}", toml::Value::from(option_path(o)));
+        }
         if self.k != TABLE10_K {
-            let _ = writeln!(s, "\"methods.nepso.k\" = {}", self.k);
+            let key = toml::Value::from(method_path("nepso", "k"));
+            let _ = writeln!(s, "{key} = {}", self.k);
         }
         s
     }

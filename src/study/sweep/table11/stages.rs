@@ -3,6 +3,7 @@
 //! --next-stage`.
 
 use super::score::{ranking, ReadingScore};
+use crate::experiment::scenario::{method_path, INTERPRETATION};
 use crate::optim::Profile;
 use crate::study::sweep::folders::FolderReading;
 use crate::study::sweep::spec::RankBy;
@@ -26,10 +27,10 @@ pub fn paper_fit_overrides() -> Vec<(String, toml::Value)> {
     let mut v: Vec<(String, toml::Value)> = fit
         .into_iter()
         .filter(|(k, val)| lit.get(k) != Some(val))
-        .map(|(k, val)| (format!("interpretation.{k}"), val))
+        .map(|(k, val)| (format!("{INTERPRETATION}.{k}"), val))
         .collect();
     v.push((
-        "methods.variant1.alpha".into(),
+        method_path("variant1", "alpha"),
         toml::Value::Float(Profile::PaperFit.variant1_alpha()),
     ));
     v
