@@ -35,6 +35,8 @@ enum Command {
     Evaluate(cli::evaluate::EvaluateArgs),
     /// Draw a trajectory written by `nepso evaluate`.
     Render(cli::render::RenderArgs),
+    /// Write the best gaits again (trajectory CSVs and pictures) from best-params.csv.
+    Gaits(cli::gaits::GaitsArgs),
     /// Add the robustness columns (R = 0.01, N = 20) to best-params.csv.
     Robustness(cli::robustness::RobustnessArgs),
     /// The robot-readings study: random-vector eq. 28 rate, short PSO, Table 12.
@@ -55,6 +57,7 @@ fn main() {
         Command::Check(a) => cli::inspect::check(a),
         Command::Evaluate(a) => cli::evaluate::evaluate(a),
         Command::Render(a) => cli::render::render(a),
+        Command::Gaits(a) => cli::gaits::gaits(a),
         Command::Robustness(a) => cli::robustness::robustness(a),
         Command::CpgStudy(a) => cli::cpg_study::cpg_study(a),
         Command::Report(a) => cli::report::report(a),

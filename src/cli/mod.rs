@@ -3,6 +3,7 @@
 
 pub mod cpg_study;
 pub mod evaluate;
+pub mod gaits;
 pub mod inspect;
 pub mod merge;
 pub mod render;
