@@ -25,6 +25,7 @@ mod biped_robustness;
 mod biped_separation;
 mod cpg_study;
 mod experiment_cli;
+mod experiment_gaits;
 mod experiment_golden;
 mod experiment_merge_timing;
 mod experiment_robust_columns;

@@ -1,4 +1,5 @@
-//! Animated gaits: `nepso render --animate` on a committed 10 s gait and
+//! Animated gaits: `nepso render --animate` on a committed 10 s gait
+//! (rebuilt by `nepso gaits` from results/fig17-cpg-search) and
 //! `nepso evaluate --picture --animate` on a parameter file write GIFs that
 //! decode, with one frame per 1/20 s of the episode (201 for 10 s), a delay
 //! of 5/100 s each (real time), under 3 MB, whose first and last frames
@@ -101,13 +102,17 @@ fn check(gif: &Path, t_end: f64, name: &str) {
 
 #[test]
 fn render_animates_a_committed_ten_second_gait() {
+    // The trajectory is not committed: `nepso gaits` writes it from the
+    // committed best vectors, into a copy of the folder.
     let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    std::fs::create_dir(&run).unwrap();
+    for f in ["scenario.toml", "best-params.csv"] {
+        std::fs::copy(repo("results/fig17-cpg-search").join(f), run.join(f)).unwrap();
+    }
+    nepso(&["gaits", run.to_str().unwrap()]);
     let csv = tmp.path().join("nepso-trajectory.csv");
-    std::fs::copy(
-        repo("results/fig17-cpg-search/gaits/nepso-trajectory.csv"),
-        &csv,
-    )
-    .unwrap();
+    std::fs::copy(run.join("gaits/nepso-trajectory.csv"), &csv).unwrap();
     let out = nepso(&["render", csv.to_str().unwrap(), "--animate"]);
     assert!(out.contains("201 frames"), "{out}");
     // Beside the stills, with the same base name.
