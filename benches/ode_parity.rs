@@ -21,11 +21,7 @@ use std::time::Instant;
 #[path = "support/cpu.rs"]
 mod cpu;
 
-extern "C" {
-    fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;
-    fn nepso_ref_hinge_chain(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
-    fn nepso_ref_legs11(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
-}
+use nepso_csrc::{nepso_ref_box_on_plane, nepso_ref_hinge_chain, nepso_ref_legs11};
 
 #[derive(Clone, Copy)]
 enum Scene {

@@ -68,18 +68,7 @@ use nepso::optim::Evaluation;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-extern "C" {
-    fn nepso_floor_biped(
-        flat: *const f64,
-        flat_len: i64,
-        torques: *const f64,
-        steps: i32,
-        quick_iters: i32,
-        dt: f64,
-        times_ns: *mut i64,
-    ) -> i64;
-    fn nepso_floor_clock_ns(n: i32) -> f64;
-}
+use nepso_csrc::{nepso_floor_biped, nepso_floor_clock_ns};
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
     args.iter()

@@ -7,11 +7,7 @@ use crate::support::scenes::{
     box_on_plane, hinge_chain, legs11, SceneResult, Stepper, CHAIN_LINKS, LEGS11_BODIES,
 };
 
-extern "C" {
-    fn nepso_ref_box_on_plane(quick_iters: i32, steps: i32, out13: *mut f64) -> i64;
-    fn nepso_ref_hinge_chain(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
-    fn nepso_ref_legs11(quick_iters: i32, steps: i32, out: *mut f64) -> i64;
-}
+use nepso_csrc::{nepso_ref_box_on_plane, nepso_ref_hinge_chain, nepso_ref_legs11};
 
 fn c_legs11(stepper: Stepper, steps: usize) -> SceneResult {
     nepso::ode::init();

@@ -2,8 +2,6 @@
 //! benches include single files of them with `#[path]`.
 
 #[cfg(feature = "biped")]
-pub mod csrc;
-#[cfg(feature = "biped")]
 pub mod ode_abort;
 #[cfg(feature = "biped")]
 pub mod scenes;

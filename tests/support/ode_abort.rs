@@ -2,7 +2,7 @@
 //! costs only the evaluation inside `nepso::sandbox::isolated`. Test code
 //! only. The wrapper never lets safe code reach an ODE assertion, so this
 //! calls ODE's C API directly (the test binaries link libode through
-//! build.rs).
+//! ode-sys).
 
 use std::os::raw::{c_int, c_uint, c_void};
 
