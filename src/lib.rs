@@ -28,6 +28,10 @@
 //! Every place where the paper is ambiguous is a named interpretation; see
 //! `docs/INTERPRETATIONS.md`.
 
+// A `pub` item that no path from the crate root reaches is `pub(crate)`:
+// the public API is what the module tree exposes (ARCHITECTURE.md, "The
+// public API"), and this keeps the two from drifting apart.
+#![warn(unreachable_pub)]
 // The optimiser floor: no ODE, no command line.
 pub mod functions;
 pub mod optim;

@@ -16,25 +16,25 @@ use crate::optim::Algorithm;
 
 /// Runs per method behind Tables 6–9 ("A total of 50 runs for each
 /// method").
-pub const TABLE5_RUNS: usize = 50;
+pub(crate) const TABLE5_RUNS: usize = 50;
 /// Table 10's swarm size (every method but variant 3).
-pub const TABLE10_SWARM: usize = 50;
+pub(crate) const TABLE10_SWARM: usize = 50;
 /// Table 10's swarm size of PSO variant 3.
-pub const TABLE10_VARIANT3_SWARM: usize = 30;
+pub(crate) const TABLE10_VARIANT3_SWARM: usize = 30;
 /// Table 10's "Max generation".
-pub const TABLE10_GENERATIONS: usize = 50;
+pub(crate) const TABLE10_GENERATIONS: usize = 50;
 /// Table 10's sampling number K (NEPSO); the scenarios of the CPG search
 /// write it out (`k = 10`).
-pub const TABLE10_K: usize = 10;
+pub(crate) const TABLE10_K: usize = 10;
 /// Our T_pre when a scenario leaves it out (the paper gives none; the
 /// biped's configuration owns it: docs/interpretations/biped.md).
-pub fn default_t_pre() -> f64 {
+pub(crate) fn default_t_pre() -> f64 {
     crate::biped::config::SimConfig::default().t_pre
 }
 
 /// The paper's protocol for one kind of experiment.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PaperProtocol {
+pub(crate) struct PaperProtocol {
     /// Where it is printed.
     pub source: &'static str,
     /// The swarm size of every method but variant 3.
@@ -49,7 +49,7 @@ pub struct PaperProtocol {
 
 impl PaperProtocol {
     /// Table 5 (the test functions).
-    pub const TABLE5: PaperProtocol = PaperProtocol {
+    pub(crate) const TABLE5: PaperProtocol = PaperProtocol {
         source: "Table 5",
         swarm: TABLE5_SWARM,
         variant3_swarm: TABLE5_SWARM,
@@ -57,7 +57,7 @@ impl PaperProtocol {
         runs: TABLE5_RUNS,
     };
     /// Table 10 (the CPG parameter search).
-    pub const TABLE10: PaperProtocol = PaperProtocol {
+    pub(crate) const TABLE10: PaperProtocol = PaperProtocol {
         source: "Table 10",
         swarm: TABLE10_SWARM,
         variant3_swarm: TABLE10_VARIANT3_SWARM,
@@ -66,7 +66,7 @@ impl PaperProtocol {
     };
 
     /// The protocol of a scenario's kind of experiment.
-    pub fn of(s: &Scenario) -> PaperProtocol {
+    pub(crate) fn of(s: &Scenario) -> PaperProtocol {
         if s.biped.is_some() {
             Self::TABLE10
         } else {
@@ -76,7 +76,7 @@ impl PaperProtocol {
 
     /// The protocol in words: `Table 10, swarm 50 (variant 3 30), 50
     /// generations, one search per method`.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         let swarm = if self.variant3_swarm == self.swarm {
             format!("swarm {}", self.swarm)
         } else {
@@ -103,7 +103,7 @@ fn is_paper_method(a: Algorithm) -> bool {
 /// The budget of a scenario's paper methods (the context baselines CMA-ES
 /// and random search are left out).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Budget {
+pub(crate) struct Budget {
     /// The swarm sizes of the paper methods but variant 3, in the
     /// scenario's order (empty when variant 3 is alone).
     pub other_swarms: Vec<usize>,
@@ -119,7 +119,7 @@ pub struct Budget {
 
 impl Budget {
     /// The budget of `s`.
-    pub fn of(s: &Scenario) -> Budget {
+    pub(crate) fn of(s: &Scenario) -> Budget {
         let paper = is_paper_method;
         let others: Vec<usize> = s
             .methods
@@ -147,7 +147,7 @@ impl Budget {
     }
 
     /// The swarm size of the paper methods but variant 3, if they agree.
-    pub fn swarm(&self) -> Option<usize> {
+    pub(crate) fn swarm(&self) -> Option<usize> {
         let first = *self.other_swarms.first()?;
         self.other_swarms
             .iter()
@@ -157,7 +157,7 @@ impl Budget {
 
     /// Whether this budget is smaller than `p` anywhere (a swarm, the
     /// generations or the runs): a quick budget.
-    pub fn is_below(&self, p: &PaperProtocol) -> bool {
+    pub(crate) fn is_below(&self, p: &PaperProtocol) -> bool {
         self.other_swarms.iter().any(|&n| n < p.swarm)
             || self.variant3_swarm.is_some_and(|n| n < p.variant3_swarm)
             || self.generations < p.generations
@@ -167,7 +167,7 @@ impl Budget {
 
     /// Whether one search of this budget is the paper's (the same swarms
     /// and generations, at least its runs, our T_pre).
-    pub fn is_papers(&self, p: &PaperProtocol) -> bool {
+    pub(crate) fn is_papers(&self, p: &PaperProtocol) -> bool {
         self.other_swarms.iter().all(|&n| n == p.swarm)
             && self.variant3_swarm.is_none_or(|n| n == p.variant3_swarm)
             && self.generations == p.generations
@@ -181,7 +181,7 @@ impl Budget {
 /// seeds (the paper: Table 10, swarm 50 (variant 3 30), 50 generations,
 /// one search per method; its T_pre is not given, ours is 10 s)`; `None`
 /// when one search of the scenario is the paper's.
-pub fn budget_line(s: &Scenario) -> Option<String> {
+pub(crate) fn budget_line(s: &Scenario) -> Option<String> {
     let p = PaperProtocol::of(s);
     let b = Budget::of(s);
     if b.is_papers(&p) {

@@ -16,10 +16,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// The file's name in a results folder.
-pub const FILE: &str = "curves.csv";
+pub(crate) const FILE: &str = "curves.csv";
 
 /// `curves.csv`: one row per (method, run, generation), best so far.
-pub fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
+pub(crate) fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
     let mut s = String::from("method,run,generation,evaluations,best_fitness");
     s.push_str(if with_branch { ",branch\n" } else { "\n" });
     for r in records {
@@ -44,7 +44,7 @@ pub fn curves_csv(records: &[RunRecord], with_branch: bool) -> String {
 
 /// One row of the file.
 #[derive(Debug, Clone, PartialEq)]
-pub struct CurvesRow {
+pub(crate) struct CurvesRow {
     /// The method's label.
     pub method: String,
     /// The run.
@@ -60,7 +60,7 @@ pub struct CurvesRow {
 }
 
 /// Read the file at `path`.
-pub fn read(path: &Path) -> Result<Vec<CurvesRow>> {
+pub(crate) fn read(path: &Path) -> Result<Vec<CurvesRow>> {
     let mut rd =
         csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
     let header: Vec<String> = rd.headers()?.iter().map(String::from).collect();

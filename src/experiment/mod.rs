@@ -16,22 +16,22 @@
 //! `--no-timing`).
 
 pub mod best_params;
-pub mod budget;
-pub mod csv_text;
-pub mod curves;
+pub(crate) mod budget;
+pub(crate) mod csv_text;
+pub(crate) mod curves;
 pub mod gaits;
-pub mod job;
+pub(crate) mod job;
 pub mod limits;
-pub mod merge;
+pub(crate) mod merge;
 pub mod outputs;
 pub mod param_file;
-pub mod progress;
-pub mod runner;
+pub(crate) mod progress;
+pub(crate) mod runner;
 pub mod scenario;
 pub mod seeding;
-pub mod setup;
+pub(crate) mod setup;
 pub mod store;
-pub mod summary;
+pub(crate) mod summary;
 pub mod trace;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 /// A shared progress display over all jobs of a run (one bar, counted in
 /// generations; the message shows the job that reported last).
-pub struct Progress {
+pub(crate) struct Progress {
     bar: ProgressBar,
     start: Instant,
     evaluations: AtomicU64,
@@ -18,7 +18,7 @@ pub struct Progress {
 impl Progress {
     /// A display for `total` generations of which `done` are already finished
     /// (resumed jobs); hidden unless `enabled` and stderr is a terminal.
-    pub fn new(total: u64, done: u64, enabled: bool) -> Self {
+    pub(crate) fn new(total: u64, done: u64, enabled: bool) -> Self {
         let bar = if enabled && std::io::stderr().is_terminal() {
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
             bar.set_style(
@@ -43,7 +43,7 @@ impl Progress {
     }
 
     /// A generation of a job finished.
-    pub fn generation(
+    pub(crate) fn generation(
         &self,
         method: &str,
         run: usize,
@@ -67,22 +67,8 @@ impl Progress {
         ));
     }
 
-    /// Print a line above the bar (or to stderr when hidden and `loud`).
-    pub fn println(&self, line: &str) {
-        if self.bar.is_hidden() {
-            return;
-        }
-        self.bar.println(line);
-    }
-
     /// Remove the bar.
-    pub fn finish(&self) {
+    pub(crate) fn finish(&self) {
         self.bar.finish_and_clear();
-    }
-
-    /// Evaluations per second since the start of this display.
-    pub fn rate(&self) -> f64 {
-        self.evaluations.load(Ordering::Relaxed) as f64
-            / self.start.elapsed().as_secs_f64().max(1e-9)
     }
 }

@@ -15,7 +15,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// The file's name in a results folder.
-pub const FILE: &str = "summary.csv";
+pub(crate) const FILE: &str = "summary.csv";
 
 /// One method's line of `summary.csv`.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +54,7 @@ pub struct Summary {
     /// One row per method.
     pub rows: Vec<SummaryRow>,
     /// The scenario's budget against the paper's, when it is not the
-    /// paper's ([`super::budget::budget_line`]).
+    /// paper's (`super::budget::budget_line`).
     pub budget: Option<String>,
 }
 
@@ -63,7 +63,7 @@ fn opt(v: Option<f64>) -> String {
 }
 
 /// The file's text.
-pub fn summary_csv(summary: &Summary) -> String {
+pub(crate) fn summary_csv(summary: &Summary) -> String {
     let with_paper = summary.paper_source.is_some();
     let mut s =
         String::from("method,runs,mean_best,std_best,median_best,min_best,max_best,mean_time_us");
@@ -112,7 +112,7 @@ fn num(file: &Path, line: usize, col: &str, s: Option<&str>) -> Result<Option<f6
 }
 
 /// Parse the text of a `summary.csv` (`file` only names it in errors).
-pub fn parse(file: &Path, text: &str) -> Result<Vec<SummaryRow>> {
+pub(crate) fn parse(file: &Path, text: &str) -> Result<Vec<SummaryRow>> {
     let mut rd = csv::ReaderBuilder::new().from_reader(text.as_bytes());
     let headers = rd
         .headers()

@@ -46,7 +46,11 @@ impl From<OptionName> for ConfigField {
 
 impl PartialEq<&str> for ConfigField {
     fn eq(&self, other: &&str) -> bool {
-        self.to_string() == *other
+        let name = match self {
+            ConfigField::Method(name) => name,
+            ConfigField::Option(o) => o.name(),
+        };
+        name == *other
     }
 }
 

@@ -3,7 +3,7 @@
 /// `x` with 4 significant digits: fixed notation for `1e-3 <= |x| < 1e5`,
 /// scientific (`1.234e-5`) otherwise; `0`, `inf`, `-inf`, `NaN` as such.
 /// One rule for every cell, so columns compare at a glance.
-pub fn sig4(x: f64) -> String {
+pub(crate) fn sig4(x: f64) -> String {
     if x.is_nan() {
         return "NaN".to_string();
     }
@@ -27,14 +27,14 @@ pub fn sig4(x: f64) -> String {
 }
 
 /// An optional number: [`sig4`], or `–` when absent.
-pub fn opt4(x: Option<f64>) -> String {
+pub(crate) fn opt4(x: Option<f64>) -> String {
     x.map(sig4).unwrap_or_else(|| "–".to_string())
 }
 
 /// Competition ranks ("1224") of `values`, smaller is better: equal values
 /// share the best rank of their group, the next value skips the shared
 /// places. NaN ranks last (after every number), NaNs tie with each other.
-pub fn competition_ranks(values: &[f64]) -> Vec<usize> {
+pub(crate) fn competition_ranks(values: &[f64]) -> Vec<usize> {
     // (is NaN, value) ordered lexicographically: every number before NaN.
     let less = |w: f64, v: f64| match (w.is_nan(), v.is_nan()) {
         (false, true) => true,

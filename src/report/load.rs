@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 /// A CSV as header + rows of strings (the committed tables of the
 /// studies, read by name).
-pub struct CsvTable {
+pub(crate) struct CsvTable {
     /// The column names.
     pub header: Vec<String>,
     /// The rows, as text.
@@ -15,7 +15,7 @@ pub struct CsvTable {
 
 impl CsvTable {
     /// Read `path`.
-    pub fn load(path: &Path) -> Result<Self> {
+    pub(crate) fn load(path: &Path) -> Result<Self> {
         let mut rdr =
             csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
         let header = rdr.headers()?.iter().map(String::from).collect();
@@ -27,7 +27,7 @@ impl CsvTable {
         Ok(CsvTable { header, rows })
     }
     /// The index of column `name`.
-    pub fn col(&self, name: &str) -> Result<usize> {
+    pub(crate) fn col(&self, name: &str) -> Result<usize> {
         self.header
             .iter()
             .position(|h| h == name)
@@ -37,20 +37,20 @@ impl CsvTable {
 
 impl CsvTable {
     /// The rows whose column `col` is `value`.
-    pub fn rows_where(&self, col: &str, value: &str) -> Result<Vec<&Vec<String>>> {
+    pub(crate) fn rows_where(&self, col: &str, value: &str) -> Result<Vec<&Vec<String>>> {
         let c = self.col(col)?;
         Ok(self.rows.iter().filter(|r| r[c] == value).collect())
     }
 
     /// Cell `col` of `row`, parsed as a number (`None` when empty or not a
     /// number).
-    pub fn num(&self, row: &[String], col: &str) -> Option<f64> {
+    pub(crate) fn num(&self, row: &[String], col: &str) -> Option<f64> {
         let c = self.col(col).ok()?;
         row.get(c)?.trim().parse().ok()
     }
 
     /// Cell `col` of `row`, as text (empty when the column is missing).
-    pub fn text<'a>(&self, row: &'a [String], col: &str) -> &'a str {
+    pub(crate) fn text<'a>(&self, row: &'a [String], col: &str) -> &'a str {
         self.col(col)
             .ok()
             .and_then(|c| row.get(c))
@@ -100,7 +100,7 @@ pub struct FolderResult {
 }
 
 /// The robustness header of a folder and, per method, its cell.
-pub type RobustCells = (String, Vec<(String, String)>);
+pub(crate) type RobustCells = (String, Vec<(String, String)>);
 
 fn render_value(v: &toml::Value) -> String {
     match v {

@@ -6,15 +6,15 @@
 //! test function and the `[interpretation]` fields it sets. Nothing is typed
 //! by hand: the study page pastes this output.
 //!
-//! * [`load`]: reading a folder;
-//! * [`format`](mod@format): 4-significant-digit numbers and ranks with ties;
-//! * [`markdown`]: the per-folder tables and the cross-tables;
+//! * `load`: reading a folder;
+//! * `format`: 4-significant-digit numbers and ranks with ties;
+//! * `markdown`: the per-folder tables and the cross-tables;
 //! * [`sweep`]: the tables of a `nepso sweep` folder (`--sweep`);
 
 pub mod adoption;
-pub mod format;
-pub mod load;
-pub mod markdown;
+pub(crate) mod format;
+pub(crate) mod load;
+pub(crate) mod markdown;
 pub mod page;
 pub mod reproduce;
 pub mod sweep;

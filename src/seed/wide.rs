@@ -443,7 +443,7 @@ fn quarter(x: &mut [u32; 16], a: usize, b: usize, c: usize, d: usize) {
 
 /// Sixteen ChaCha8 blocks from counter `block` on, block after block, in
 /// scalar Rust (the reference the vector copy is tested against).
-pub fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
+pub(super) fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
     for (j, o) in out.chunks_exact_mut(BLOCK_WORDS).enumerate() {
         let ctr = block.wrapping_add(j as u64);
         let mut input = [0u32; 16];
@@ -480,7 +480,12 @@ pub fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u
 /// The CPU must support AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-pub unsafe fn blocks_avx2(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
+pub(super) unsafe fn blocks_avx2(
+    key: &[u32; 8],
+    nonce: [u32; 2],
+    block: u64,
+    out: &mut [u32; WORDS],
+) {
     use std::arch::x86_64::*;
     /// Groups of two blocks per pass.
     const GROUPS: usize = 4;
@@ -593,7 +598,12 @@ pub unsafe fn blocks_avx2(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut
 /// The CPU must support AVX-512F.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-pub unsafe fn blocks_avx512(key: &[u32; 8], nonce: [u32; 2], block: u64, out: &mut [u32; WORDS]) {
+pub(super) unsafe fn blocks_avx512(
+    key: &[u32; 8],
+    nonce: [u32; 2],
+    block: u64,
+    out: &mut [u32; WORDS],
+) {
     use std::arch::x86_64::*;
     const GROUPS: usize = BLOCKS / 4;
     // One row of the input, the same in each block's 128-bit lane.

@@ -51,7 +51,7 @@ const PROBE_U: f64 = 1.0 / (1u64 << 20) as f64;
 
 /// The layer widths and acceptance bounds of the fast step.
 #[derive(Debug)]
-pub struct Layers {
+pub(super) struct Layers {
     /// `X[i]`, or 0 where not recovered.
     x: [f64; LAYERS],
     /// The largest `|x|` rand_distr accepts at once in layer `i`, or -1
@@ -64,7 +64,7 @@ impl Layers {
     /// (one `next_u64`) without drawing more, if the fast step accepts; on
     /// `None` the caller must let rand_distr draw from this word on.
     #[inline(always)]
-    pub fn fast(&self, bits: u64) -> Option<f64> {
+    pub(super) fn fast(&self, bits: u64) -> Option<f64> {
         let i = (bits & 0xff) as usize;
         let x = u_of(bits) * self.x[i];
         if x.abs() <= self.bound[i] {
@@ -99,7 +99,7 @@ fn mirror(m: u64) -> u64 {
 
 /// The table, read back from rand_distr once per process (about 13 000
 /// probe draws; a millisecond or two).
-pub fn layers() -> &'static Layers {
+pub(super) fn layers() -> &'static Layers {
     static TABLE: OnceLock<Layers> = OnceLock::new();
     TABLE.get_or_init(read_back)
 }

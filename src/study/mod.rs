@@ -7,8 +7,8 @@
 //!   (the test functions) or as folders (the biped), and scored: the
 //!   numerical study's fit and claims ([`sweep::score`]), Table 11's and
 //!   the walk's score ([`sweep::table11`]), the Tables 6–9 fit of a robot
-//!   reading ([`sweep::table69`]), the NEPSO screen's stages
-//!   ([`sweep::nepso_stages`]) and the adoption decision
+//!   reading (`sweep::table69`), the NEPSO screen's stages
+//!   (`sweep::nepso_stages`) and the adoption decision
 //!   ([`sweep::adoption`]);
 //! * [`cpg_study`]: the robot-readings study (random-vector eq. 28 rate,
 //!   a short PSO, Table 12);

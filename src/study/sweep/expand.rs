@@ -513,7 +513,11 @@ fn named(overrides: Vec<(String, toml::Value)>) -> ReadingSpec {
 /// Set `path` (dotted) in `table` to `value`, creating tables on the way.
 /// `methods.SEL.FIELD` sets FIELD in every `[[methods]]` table whose
 /// `algorithm` or `name` is SEL.
-pub fn set_path(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<(), String> {
+pub(crate) fn set_path(
+    table: &mut toml::Table,
+    path: &str,
+    value: toml::Value,
+) -> Result<(), String> {
     let segs: Vec<&str> = path.split('.').collect();
     if segs.iter().any(|s| s.is_empty()) {
         return Err(format!("`{path}` is not a dotted key path"));

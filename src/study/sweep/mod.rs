@@ -30,15 +30,15 @@
 //! writes the CSVs.
 
 pub mod adoption;
-pub mod execute;
-pub mod expand;
+pub(crate) mod execute;
+pub(crate) mod expand;
 pub mod folders;
-pub mod nepso_stages;
+pub(crate) mod nepso_stages;
 pub mod score;
 pub mod screen;
-pub mod spec;
+pub(crate) mod spec;
 pub mod table11;
-pub mod table69;
+pub(crate) mod table69;
 
 pub use execute::{run_one, run_sweep, BaseInfo, SweepOptions, SweepResults};
 pub use expand::{

@@ -28,16 +28,16 @@ use crate::optim::{Algorithm, OptionName, SwarmOptions};
 use std::fmt::Write as _;
 
 /// How many stage-1 readings get the other bandwidths.
-pub const STAGE2_TOP: usize = 8;
+pub(crate) const STAGE2_TOP: usize = 8;
 /// How many readings of stages 1–2 get K = [`STAGE3_K`].
-pub const STAGE3_TOP: usize = 12;
+pub(crate) const STAGE3_TOP: usize = 12;
 /// Stage 3's K (Table 10's is [`TABLE10_K`], the screen's until stage 3).
-pub const STAGE3_K: usize = 30;
+pub(crate) const STAGE3_K: usize = 30;
 /// How many readings with a Tables 6–9 fit of at most
 /// [`TABLE69_FIT_MARK`] the confirmation takes.
-pub const CONFIRM_FITTING: usize = 3;
+pub(crate) const CONFIRM_FITTING: usize = 3;
 /// The screen's bandwidths: `fixed` h values, then the two rules.
-pub const BANDWIDTHS: [(Bandwidth, f64); 6] = [
+pub(crate) const BANDWIDTHS: [(Bandwidth, f64); 6] = [
     (Bandwidth::Fixed, 0.05),
     (Bandwidth::Fixed, 0.1),
     (Bandwidth::Fixed, 0.2),
@@ -48,7 +48,7 @@ pub const BANDWIDTHS: [(Bandwidth, f64); 6] = [
 
 /// One reading's NEPSO fields.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NepsoFields {
+pub(crate) struct NepsoFields {
     /// `sampling`.
     pub sampling: Sampling,
     /// `bandwidth`.
@@ -76,7 +76,7 @@ fn label<T: serde::Serialize>(v: &T) -> String {
 
 impl NepsoFields {
     /// The fields of a reading's scenario (`None` without NEPSO).
-    pub fn of(r: &FolderReading) -> Option<Self> {
+    pub(crate) fn of(r: &FolderReading) -> Option<Self> {
         let m = r
             .methods
             .iter()
@@ -94,7 +94,7 @@ impl NepsoFields {
     }
 
     /// The bandwidth's part of a name: `fixed0.1`, `scott`, `silverman`.
-    pub fn bandwidth_label(&self) -> String {
+    pub(crate) fn bandwidth_label(&self) -> String {
         match self.bandwidth {
             Bandwidth::Fixed => format!("fixed{}", self.h),
             b => label(&b),
@@ -103,7 +103,7 @@ impl NepsoFields {
 
     /// The reading's name: `sampling-bandwidth-e_best-when_full`, plus
     /// `-kK` when K is not Table 10's [`TABLE10_K`].
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         let mut n = format!(
             "{}-{}-{}-{}",
             label(&self.sampling),
@@ -118,7 +118,7 @@ impl NepsoFields {
     }
 
     /// The case as `[[sweep.cases]]` TOML.
-    pub fn case(&self) -> String {
+    pub(crate) fn case(&self) -> String {
         let mut s = format!(
             "\n[[sweep.cases]]\nname = {}\n",
             toml::Value::from(self.name())
@@ -146,7 +146,7 @@ impl NepsoFields {
 /// Whether the screen's last stage (K = [`STAGE3_K`]) is in the sweep: then
 /// [`next_stage`] prints the confirmation's cases, which need the readings'
 /// Tables 6–9 fits in the scores.
-pub fn last_stage_is_in(readings: &[FolderReading]) -> bool {
+pub(crate) fn last_stage_is_in(readings: &[FolderReading]) -> bool {
     readings
         .iter()
         .filter_map(NepsoFields::of)
@@ -155,7 +155,7 @@ pub fn last_stage_is_in(readings: &[FolderReading]) -> bool {
 
 /// The next stage's cases from the ranking of the finished readings; after
 /// the last stage, the confirmation's cases (see [`confirmation`]).
-pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
+pub(crate) fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
     let fields = |name: &str| {
         readings
             .iter()
@@ -204,7 +204,7 @@ pub fn next_stage(readings: &[FolderReading], scores: &[ReadingScore]) -> String
 /// The indices into `scores` that the confirmation takes, in the order
 /// [`confirmation`] prints them, each with why: `"fit"` or `"best
 /// regardless of fit"`.
-pub fn confirmation_picks(scores: &[ReadingScore]) -> Vec<(usize, &'static str)> {
+pub(crate) fn confirmation_picks(scores: &[ReadingScore]) -> Vec<(usize, &'static str)> {
     let order = ranking(scores, RankBy::WalkShape);
     let fits = |i: usize| scores[i].table69_fit.is_some_and(|f| f <= TABLE69_FIT_MARK);
     let mut picked: Vec<(usize, &'static str)> = order
@@ -228,7 +228,7 @@ pub fn confirmation_picks(scores: &[ReadingScore]) -> Vec<(usize, &'static str)>
 /// [`TABLE69_FIT_MARK`], then the best regardless of fit if it is not among
 /// them. `base` is never printed: the confirmation sweep runs it as its own
 /// base reading. A reading without a computed fit counts as not fitting.
-pub fn confirmation(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
+pub(crate) fn confirmation(readings: &[FolderReading], scores: &[ReadingScore]) -> String {
     let order = ranking(scores, RankBy::WalkShape);
     let picked = confirmation_picks(scores);
     let mut s = String::new();

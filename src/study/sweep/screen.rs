@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// The next stage's `[[sweep.cases]]` from the finished runs' ranking:
 /// the Table 11 screen's 10 best single readings under the paper-fit
 /// optimiser reading and the pairs of the 5 best; the NEPSO screen's
-/// stage 2, 3 or confirmation ([`nepso_stages`]).
+/// stage 2, 3 or confirmation (`nepso_stages`).
 pub fn next_stage(
     sw: &Sweep,
     readings: &[FolderReading],

@@ -19,7 +19,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The sweep file of `sweep`'s `table69`, with `readings` as its cases.
-pub fn fit_sweep(sweep: &Sweep, readings: &[FolderReading]) -> Result<Option<Sweep>> {
+pub(crate) fn fit_sweep(sweep: &Sweep, readings: &[FolderReading]) -> Result<Option<Sweep>> {
     let Some(file) = &sweep.spec.table69 else {
         return Ok(None);
     };
@@ -51,7 +51,7 @@ pub fn fit_sweep(sweep: &Sweep, readings: &[FolderReading]) -> Result<Option<Swe
 /// Whether a robot reading's override `key` is part of its NEPSO reading,
 /// and so of its Tables 6–9 fit: not the robot's own (`biped.`), not a
 /// method's K or M (`methods.<method>.k` / `.m`, the experiment's budget).
-pub fn carries_over(key: &str) -> bool {
+pub(crate) fn carries_over(key: &str) -> bool {
     if key.starts_with("biped.") {
         return false;
     }
@@ -79,7 +79,7 @@ pub struct FitRow {
 /// minutes), write its tables as `<out>-table69/` (`readings.csv`,
 /// `sweep.csv`), and return each reading's fit by name. `None` without
 /// `[sweep] table69`.
-pub fn fits(
+pub(crate) fn fits(
     sweep: &Sweep,
     readings: &[FolderReading],
     out: &Path,
@@ -92,7 +92,7 @@ pub fn fits(
 
 /// [`fits`] with each reading's claims, in the fit sweep's order (`base`
 /// first).
-pub fn fit_rows(
+pub(crate) fn fit_rows(
     sweep: &Sweep,
     readings: &[FolderReading],
     out: &Path,

@@ -27,7 +27,7 @@ pub struct ContextRow {
 }
 
 /// Per run, (evaluations, best so far) of a record's curve.
-pub fn record_curve(r: &RunRecord) -> Vec<(f64, f64)> {
+pub(crate) fn record_curve(r: &RunRecord) -> Vec<(f64, f64)> {
     r.curve
         .iter()
         .map(|c| (c.evaluations as f64, c.best_fitness))
@@ -36,7 +36,7 @@ pub fn record_curve(r: &RunRecord) -> Vec<(f64, f64)> {
 
 /// The rows of the `nepso run` folder `dir` of `scenario`: the runs that
 /// have a record of this scenario, each replayed for its walk.
-pub fn folder_rows(scenario: &Path, dir: &Path) -> Result<Vec<ContextRow>> {
+pub(crate) fn folder_rows(scenario: &Path, dir: &Path) -> Result<Vec<ContextRow>> {
     let exp = Experiment::build(LoadedScenario::load(scenario)?)?;
     let Some(biped) = exp.problem.biped() else {
         bail!("{}: not a biped scenario", scenario.display());
@@ -76,7 +76,7 @@ pub fn folder_rows(scenario: &Path, dir: &Path) -> Result<Vec<ContextRow>> {
 }
 
 /// The label of pycma's row.
-pub const PYCMA: &str = "pycma (not in paper)";
+pub(crate) const PYCMA: &str = "pycma (not in paper)";
 
 fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
     let mut rdr =
@@ -105,7 +105,7 @@ fn number(cell: &str, what: &str, path: &Path) -> Result<f64> {
 /// pycma's row from its folder (`runs.csv`: run, evaluations, final, tag,
 /// torso_x, s_max; `curves.csv`: run, evaluations, best_fitness). `None`
 /// when the folder has no `runs.csv` yet.
-pub fn pycma_row(dir: &Path) -> Result<Option<ContextRow>> {
+pub(crate) fn pycma_row(dir: &Path) -> Result<Option<ContextRow>> {
     let runs_path = dir.join("runs.csv");
     if !runs_path.exists() {
         return Ok(None);
@@ -172,7 +172,7 @@ pub fn pycma_row(dir: &Path) -> Result<Option<ContextRow>> {
 
 /// The two-sided exact Mann–Whitney p of two samples of finals (twice the
 /// smaller one-sided p, at most 1).
-pub fn mann_whitney_two_sided(x: &[f64], y: &[f64]) -> f64 {
+pub(crate) fn mann_whitney_two_sided(x: &[f64], y: &[f64]) -> f64 {
     use crate::stats::mann_whitney_greater;
     let a = mann_whitney_greater(x, y).1;
     let b = mann_whitney_greater(y, x).1;

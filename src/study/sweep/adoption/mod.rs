@@ -8,15 +8,15 @@
 //!
 //! A folder sweep with `[sweep.adoption]` is scored here instead of by the
 //! screen's table: [`score`] reads the candidates' folders, the functions
-//! block ([`super::table69::fit_rows`]), the context folders and the prior
+//! block (`super::table69::fit_rows`), the context folders and the prior
 //! blocks, and [`write_all`] writes `<out>.csv` (one row per candidate ×
 //! method), `<out>-power.csv`, `<out>-functions.csv`, `<out>-context.csv`,
 //! the eq. 28 and walk figures and `<out>-fig17/`.
 
-pub mod context;
-pub mod power;
-pub mod rule;
-pub mod tables;
+pub(crate) mod context;
+pub(crate) mod power;
+pub(crate) mod rule;
+pub(crate) mod tables;
 
 use super::expand::Sweep;
 use super::folders::{folder_readings, FolderReading};
@@ -78,7 +78,7 @@ impl Adoption {
             .all(|s| s.as_ref().is_some_and(|s| s.seeds() == self.runs))
     }
 
-    /// The rule's decision ([`Decision::Incomplete`] until every run and
+    /// The rule's decision (`Decision::Incomplete` until every run and
     /// the functions are in).
     pub fn decision(&self) -> Decision {
         match self.second_functions() {

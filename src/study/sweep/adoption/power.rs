@@ -20,14 +20,14 @@ use rand::Rng;
 use rayon::prelude::*;
 
 /// How many resamples estimate T2's power.
-pub const T2_RESAMPLES: usize = 2000;
+pub(crate) const T2_RESAMPLES: usize = 2000;
 
 /// The target power of the detectable rate.
-pub const TARGET: f64 = 0.8;
+pub(crate) const TARGET: f64 = 0.8;
 
 /// The label of T2's resampling streams (with the method's label and the
 /// resample's index: `seed::run_rng(block seed, "<label> <method>", i)`).
-pub const T2_STREAM: &str = "adoption T2 power";
+pub(crate) const T2_STREAM: &str = "adoption T2 power";
 
 /// One line of `adoption-power.csv`.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,7 +55,11 @@ fn nepso(s: &ReadingScore) -> Option<&MethodScore> {
 
 /// T1's design power: NEPSO at `prior`'s rate, each PSO at its count
 /// pooled over `prior` and `pooled` (matched by label).
-pub fn t1_design(prior: &ReadingScore, pooled: &[ReadingScore], seeds: usize) -> Vec<PowerRow> {
+pub(crate) fn t1_design(
+    prior: &ReadingScore,
+    pooled: &[ReadingScore],
+    seeds: usize,
+) -> Vec<PowerRow> {
     let Some(n) = nepso(prior) else {
         return Vec::new();
     };
@@ -94,7 +98,7 @@ pub fn t1_design(prior: &ReadingScore, pooled: &[ReadingScore], seeds: usize) ->
 
 /// T1 on the new block: per PSO of `candidate`, the smallest NEPSO rate
 /// detectable with probability [`TARGET`] against the PSO's count.
-pub fn t1_detectable(candidate: &ReadingScore) -> Vec<PowerRow> {
+pub(crate) fn t1_detectable(candidate: &ReadingScore) -> Vec<PowerRow> {
     candidate
         .methods
         .iter()
@@ -123,7 +127,7 @@ pub fn t1_detectable(candidate: &ReadingScore) -> Vec<PowerRow> {
 /// T2's power by resampling `prior`'s finals `resamples` times
 /// ([`T2_RESAMPLES`] in the study), `seeds` a side, streams seeded by
 /// `block_seed`.
-pub fn t2_resampled(
+pub(crate) fn t2_resampled(
     prior: &ReadingScore,
     seeds: usize,
     block_seed: u64,

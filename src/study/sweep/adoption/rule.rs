@@ -7,7 +7,7 @@ use super::super::table11::{ReadingScore, TABLE69_FIT_MARK};
 use super::super::table69::FitRow;
 
 /// The level of every test of the protocol.
-pub const ALPHA: f64 = 0.05;
+pub(crate) const ALPHA: f64 = 0.05;
 
 /// A candidate's two tests against one PSO of the same candidate.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +46,7 @@ impl PsoTests {
 
 /// The tests of NEPSO against every other method of a candidate's score,
 /// in its order.
-pub fn pso_tests(score: &ReadingScore) -> Vec<PsoTests> {
+pub(crate) fn pso_tests(score: &ReadingScore) -> Vec<PsoTests> {
     score
         .methods
         .iter()
@@ -61,14 +61,14 @@ pub fn pso_tests(score: &ReadingScore) -> Vec<PsoTests> {
 
 /// A candidate passes when every test against every PSO rejects (an
 /// intersection–union test: no correction).
-pub fn candidate_passes(tests: &[PsoTests]) -> bool {
+pub(crate) fn candidate_passes(tests: &[PsoTests]) -> bool {
     !tests.is_empty() && tests.iter().all(PsoTests::passes)
 }
 
 /// How many of a fit row's claims hold at p < [`ALPHA`]: a `best` claim
 /// when it holds and its largest paired p is below [`ALPHA`]; a `solved`
 /// claim (a threshold, no test) when it holds.
-pub fn claims_at_alpha(row: &FitRow) -> usize {
+pub(crate) fn claims_at_alpha(row: &FitRow) -> usize {
     row.claims
         .iter()
         .filter(|(_, best, holds, p)| *holds && (!*best || *p < ALPHA))
@@ -78,7 +78,7 @@ pub fn claims_at_alpha(row: &FitRow) -> usize {
 /// The second candidate passes the functions: its fit is at most
 /// [`TABLE69_FIT_MARK`] and at least as many claims hold at p <
 /// [`ALPHA`] as under today's profile (`base`) on the same block.
-pub fn functions_pass(candidate: &FitRow, today: &FitRow) -> bool {
+pub(crate) fn functions_pass(candidate: &FitRow, today: &FitRow) -> bool {
     candidate.fit <= TABLE69_FIT_MARK && claims_at_alpha(candidate) >= claims_at_alpha(today)
 }
 
@@ -106,7 +106,7 @@ pub enum Decision {
 
 /// The fixed sequence: the first candidate at [`ALPHA`]; only if it
 /// passes, the second, also at [`ALPHA`], with its functions.
-pub fn decide(first: &[PsoTests], second: &[PsoTests], second_functions: bool) -> Decision {
+pub(crate) fn decide(first: &[PsoTests], second: &[PsoTests], second_functions: bool) -> Decision {
     if !candidate_passes(first) {
         let failed = if first.is_empty() {
             vec!["no PSO to test against".to_string()]

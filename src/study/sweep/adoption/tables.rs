@@ -36,7 +36,7 @@ fn yes(b: bool) -> &'static str {
 }
 
 /// The candidates in the sequence's order, with their scores.
-pub fn candidates(a: &Adoption) -> [(&str, &Option<ReadingScore>); 2] {
+pub(crate) fn candidates(a: &Adoption) -> [(&str, &Option<ReadingScore>); 2] {
     [
         (a.spec.first.as_str(), &a.first),
         (a.spec.second.as_str(), &a.second),
@@ -47,7 +47,7 @@ pub fn candidates(a: &Adoption) -> [(&str, &Option<ReadingScore>); 2] {
 /// T1 and T2 against it both reject; NEPSO's row when the candidate
 /// passes (all of them). `decides`: whether the candidate's tests decide
 /// (the first always; the second only if the first passes).
-pub fn adoption_csv(a: &Adoption) -> String {
+pub(crate) fn adoption_csv(a: &Adoption) -> String {
     let mut s = String::from(
         "candidate,method,seeds,eq28_runs,walk_runs,median_final,fisher_p,mannwhitney_p,\
          table69_fit,passes,decides\n",
@@ -87,7 +87,7 @@ pub fn adoption_csv(a: &Adoption) -> String {
 }
 
 /// `adoption-power.csv`.
-pub fn power_csv(a: &Adoption) -> String {
+pub(crate) fn power_csv(a: &Adoption) -> String {
     let mut s =
         String::from("test,candidate,method,seeds,assumption,power,detectable_nepso_rate\n");
     for r in &a.power {
@@ -109,7 +109,7 @@ pub fn power_csv(a: &Adoption) -> String {
 /// `adoption-functions.csv`: every reading of the functions block (`base`
 /// is today's profile), its fit, its claims and how many hold at p <
 /// 0.05; `passes` for the second candidate only (the rule reads it).
-pub fn functions_csv(a: &Adoption) -> String {
+pub(crate) fn functions_csv(a: &Adoption) -> String {
     let claim_names: Vec<&str> = a
         .fits
         .first()
@@ -145,7 +145,7 @@ pub fn functions_csv(a: &Adoption) -> String {
 
 /// The rows of `adoption-context.csv` and of the context panel: each
 /// candidate's NEPSO, then the context rows.
-pub fn context_rows(a: &Adoption) -> Vec<(String, &ContextRow)> {
+pub(crate) fn context_rows(a: &Adoption) -> Vec<(String, &ContextRow)> {
     a.nepso
         .iter()
         .map(|r| (r.source.clone(), r))
@@ -155,7 +155,7 @@ pub fn context_rows(a: &Adoption) -> Vec<(String, &ContextRow)> {
 
 /// `adoption-context.csv`: the candidates' NEPSO beside the context rows;
 /// CMA-ES's row has the two-sided Mann–Whitney p against pycma's finals.
-pub fn context_csv(a: &Adoption) -> String {
+pub(crate) fn context_csv(a: &Adoption) -> String {
     let mut s = String::from(
         "method,source,seeds,evaluations,eq28_runs,walk_runs,median_final,mean_final,max_final,\
          mannwhitney_p_vs_pycma\n",
@@ -265,7 +265,7 @@ fn curve_series(label: &str, color: usize, curves: &[Vec<(f64, f64)>]) -> BandSe
 /// each candidate (median, interquartile band, best run, the paper's
 /// marks) with a second panel of the context rows beside its NEPSO, on
 /// one axis of evaluations.
-pub fn figures(a: &Adoption, readings: &[FolderReading], out: &Path) -> Result<()> {
+pub(crate) fn figures(a: &Adoption, readings: &[FolderReading], out: &Path) -> Result<()> {
     let stem = |suffix: &str| PathBuf::from(format!("{}{suffix}", out.display()));
     crate::plot::eq28_rates(
         &stem("-eq28"),

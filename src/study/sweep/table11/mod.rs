@@ -20,16 +20,16 @@
 //! (the seeds being paired) the exact McNemar test of the eq. 28 outcomes
 //! seed by seed.
 //!
-//! By job: [`score`] (the scores and the ranking), [`replay`] (a reading's
-//! runs from its folders, replayed), [`figure`] (Fig. 17 and the rate
-//! figures' groups), [`table`] (the CSV tables), [`stages`] (the screen's
+//! By job: `score` (the scores and the ranking), `replay` (a reading's
+//! runs from its folders, replayed), `figure` (Fig. 17 and the rate
+//! figures' groups), `table` (the CSV tables), `stages` (the screen's
 //! next stages). The Markdown table is [`crate::report::table11`].
 
-pub mod figure;
-pub mod replay;
+pub(crate) mod figure;
+pub(crate) mod replay;
 pub mod score;
-pub mod stages;
-pub mod table;
+pub(crate) mod stages;
+pub(crate) mod table;
 
 pub use figure::*;
 pub use replay::*;
