@@ -24,6 +24,7 @@ mod biped_robust;
 mod biped_robustness;
 mod biped_separation;
 mod cpg_study;
+mod docs_pages;
 mod experiment_cli;
 mod experiment_gaits;
 mod experiment_golden;
