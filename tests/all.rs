@@ -52,6 +52,7 @@ mod optim_properties;
 mod optim_rules;
 mod parse_fuzz;
 mod profiles;
+mod readme_verdicts;
 mod report_markdown;
 mod reproduce_report;
 mod sweep;
