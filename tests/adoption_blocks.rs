@@ -72,6 +72,13 @@ impl Block {
 fn toml_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
+        // Hidden files are no scenario of the project (an editor's copy, or
+        // the private copy a resumed study runs from; never committed).
+        if p.file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+        {
+            continue;
+        }
         if p.is_dir() {
             toml_files(&p, out);
         } else if p.extension().is_some_and(|x| x == "toml") {

@@ -10,7 +10,7 @@ use super::gaits::{self, slug, write_gait};
 use super::setup::Experiment;
 use super::store::{self, CurveRow, OutDir, RunRecord};
 use super::summary::{self, Summary, SummaryRow};
-use crate::optim::Direction;
+use crate::optim::{Direction, MethodConfig};
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -107,6 +107,26 @@ pub fn write_all(
     Ok(summary)
 }
 
+/// The scenario's methods in order, each with its index and its records
+/// (in the order of `records`): the one grouping every per-method output
+/// uses.
+fn by_method<'a, 'e>(
+    exp: &'e Experiment,
+    records: &'a [RunRecord],
+) -> impl Iterator<Item = (usize, &'e MethodConfig, Vec<&'a RunRecord>)> {
+    exp.scenario()
+        .methods
+        .iter()
+        .enumerate()
+        .map(move |(mi, m)| {
+            (
+                mi,
+                m,
+                records.iter().filter(|r| r.method_index == mi).collect(),
+            )
+        })
+}
+
 fn final_best(r: &RunRecord) -> f64 {
     r.curve.last().map(|c| c.best_fitness).unwrap_or(f64::NAN)
 }
@@ -114,13 +134,8 @@ fn final_best(r: &RunRecord) -> f64 {
 /// The per-method statistics of the final best values.
 pub fn summarise(exp: &Experiment, records: &[RunRecord], timing: bool) -> Summary {
     let paper = exp.scenario().paper.as_ref();
-    let rows = exp
-        .scenario()
-        .methods
-        .iter()
-        .enumerate()
-        .map(|(mi, m)| {
-            let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
+    let rows = by_method(exp, records)
+        .map(|(_, m, mine)| {
             let v: Vec<f64> = mine.iter().map(|r| final_best(r)).collect();
             let d = crate::stats::Describe::of(&v);
             let pv = paper.and_then(|p| p.values.get(&m.name));
@@ -150,12 +165,8 @@ pub fn summarise(exp: &Experiment, records: &[RunRecord], timing: bool) -> Summa
 
 /// Mean best-so-far per generation over the runs of each method.
 pub fn mean_curves(exp: &Experiment, records: &[RunRecord]) -> Vec<(String, Vec<(f64, f64)>)> {
-    exp.scenario()
-        .methods
-        .iter()
-        .enumerate()
-        .map(|(mi, m)| {
-            let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
+    by_method(exp, records)
+        .map(|(_, m, mine)| {
             let len = mine.iter().map(|r| r.curve.len()).max().unwrap_or(0);
             let pts = (0..len)
                 .filter_map(|g| {
@@ -233,13 +244,8 @@ pub fn search_panel_title(with_paper: bool) -> String {
 pub fn search_panel(exp: &Experiment, records: &[RunRecord]) -> crate::plot::Panel {
     let direction = exp.problem.as_problem().direction();
     let paper = exp.scenario().paper.as_ref();
-    let series = exp
-        .scenario()
-        .methods
-        .iter()
-        .enumerate()
-        .map(|(mi, m)| {
-            let mine: Vec<&RunRecord> = records.iter().filter(|r| r.method_index == mi).collect();
+    let series = by_method(exp, records)
+        .map(|(mi, m, mine)| {
             let value = paper
                 .and_then(|p| p.values.get(&m.name))
                 .and_then(|v| v.value);
@@ -260,15 +266,15 @@ fn best_per_method<'a>(
     records: &'a [RunRecord],
     direction: Direction,
 ) -> Vec<Option<&'a RunRecord>> {
-    (0..exp.scenario().methods.len())
-        .map(|mi| {
-            records
-                .iter()
-                .filter(|r| r.method_index == mi && r.best.is_some())
-                .fold(None, |acc: Option<&RunRecord>, r| match acc {
+    by_method(exp, records)
+        .map(|(_, _, mine)| {
+            mine.into_iter().filter(|r| r.best.is_some()).fold(
+                None,
+                |acc: Option<&RunRecord>, r| match acc {
                     Some(a) if !direction.better(final_best(r), final_best(a)) => Some(a),
                     _ => Some(r),
-                })
+                },
+            )
         })
         .collect()
 }

@@ -56,6 +56,55 @@ impl PartialEq for BaseCache {
     }
 }
 
+/// The compiled copies of the kernel estimate (eq. 22): the portable one
+/// and two with wider instruction sets, chosen at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum KernelCopy {
+    Portable,
+    Avx2,
+    Avx512,
+}
+
+impl KernelCopy {
+    /// Its name (the test hook's labels).
+    #[cfg_attr(not(any(test, feature = "test-hooks")), allow(dead_code))]
+    fn name(self) -> &'static str {
+        match self {
+            KernelCopy::Portable => "portable",
+            KernelCopy::Avx2 => "avx2",
+            KernelCopy::Avx512 => "avx512",
+        }
+    }
+
+    /// Its switch in [`crate::simd`] (the portable copy has none).
+    fn vector_copy(self) -> Option<VectorCopy> {
+        match self {
+            KernelCopy::Portable => None,
+            KernelCopy::Avx2 => Some(VectorCopy::KernelAvx2),
+            KernelCopy::Avx512 => Some(VectorCopy::KernelAvx512),
+        }
+    }
+
+    /// Whether this CPU has every feature the copy is compiled with.
+    fn supported(self) -> bool {
+        match self {
+            KernelCopy::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            KernelCopy::Avx2 => {
+                std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+            }
+            #[cfg(target_arch = "x86_64")]
+            KernelCopy::Avx512 => {
+                std::is_x86_feature_detected!("avx512f")
+                    && std::is_x86_feature_detected!("avx2")
+                    && std::is_x86_feature_detected!("fma")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+}
+
 impl Repository {
     /// An empty repository for `dim`-dimensional positions.
     pub fn new(dim: usize, capacity: usize) -> Self {
@@ -297,33 +346,50 @@ impl Repository {
         if self.len == 0 {
             return false;
         }
-        #[cfg(target_arch = "x86_64")]
-        if enabled(VectorCopy::KernelAvx512)
-            && std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX-512F, AVX2 and FMA (checked just above);
-            // same code and same bits as the portable copy (see below).
-            unsafe { self.estimate_many_avx512(samples, q, base, scratch, out) };
-            return true;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if enabled(VectorCopy::KernelAvx2)
-            && std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above). The
-            // copy runs the same Rust code; Rust never fuses or reorders
-            // floating-point operations on its own, and
-            // the explicit `mul_add`s are correctly rounded everywhere
-            // (hardware FMA here, libm's `fma` in the portable copy), so all
-            // copies give identical bits.
-            unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) };
-            return true;
-        }
-        self.estimate_many_impl(samples, q, base, scratch, out);
+        // The widest copy that is switched on and that this CPU can run.
+        let copy = [KernelCopy::Avx512, KernelCopy::Avx2]
+            .into_iter()
+            .find(|c| c.vector_copy().is_some_and(enabled) && c.supported())
+            .unwrap_or(KernelCopy::Portable);
+        self.estimate_many_with(copy, samples, q, base, scratch, out);
         true
+    }
+
+    /// [`Repository::estimate_many`] by copy `copy`, or by the portable
+    /// copy when this CPU cannot run `copy` ([`KernelCopy::supported`]).
+    fn estimate_many_with(
+        &self,
+        copy: KernelCopy,
+        samples: &[f64],
+        q: &[f64],
+        base: &[f64],
+        scratch: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        let copy = if copy.supported() {
+            copy
+        } else {
+            KernelCopy::Portable
+        };
+        match copy {
+            KernelCopy::Portable => self.estimate_many_impl(samples, q, base, scratch, out),
+            // SAFETY: `copy.supported()` was checked just above: the CPU
+            // has every feature the copy is compiled with. Each copy
+            // runs the same Rust code; Rust never fuses or reorders
+            // floating-point operations on its own, and the explicit
+            // `mul_add`s are correctly rounded everywhere (hardware FMA
+            // here, libm's `fma` in the portable copy), so all copies give
+            // identical bits.
+            #[cfg(target_arch = "x86_64")]
+            KernelCopy::Avx2 => unsafe { self.estimate_many_avx2(samples, q, base, scratch, out) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            KernelCopy::Avx512 => unsafe {
+                self.estimate_many_avx512(samples, q, base, scratch, out)
+            },
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => self.estimate_many_impl(samples, q, base, scratch, out),
+        }
     }
 
     /// [`Repository::estimate_many`] without run-time dispatch (the portable
@@ -361,25 +427,12 @@ impl Repository {
         if self.len == 0 {
             return out;
         }
-        let mut o = vec![0.0; k];
-        self.estimate_many_impl(samples, q, base, &mut scratch, &mut o);
-        out.push(("portable", o));
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            let mut o = vec![0.0; k];
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { self.estimate_many_avx2(samples, q, base, &mut scratch, &mut o) };
-            out.push(("avx2", o));
-        }
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
-        {
-            let mut o = vec![0.0; k];
-            // SAFETY: the CPU supports AVX-512F, AVX2 and FMA (checked just above).
-            unsafe { self.estimate_many_avx512(samples, q, base, &mut scratch, &mut o) };
-            out.push(("avx512", o));
+        for copy in [KernelCopy::Portable, KernelCopy::Avx2, KernelCopy::Avx512] {
+            if copy.supported() {
+                let mut o = vec![0.0; k];
+                self.estimate_many_with(copy, samples, q, base, &mut scratch, &mut o);
+                out.push((copy.name(), o));
+            }
         }
         out
     }

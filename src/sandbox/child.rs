@@ -774,17 +774,8 @@ fn read_until_eof_or_deadline(fd: c_int, pid: libc::pid_t) -> Result<Vec<u8>, Re
         if !poll_readable(fd, left)? {
             continue;
         }
-        // SAFETY: `buf` is writable for its length.
-        let n = unsafe { libc::read(fd, buf.as_mut_ptr().cast(), buf.len()) };
-        if n > 0 {
-            out.extend_from_slice(&buf[..n as usize]);
-        } else if n == 0 {
+        if read_some(fd, &mut buf, &mut out).map_err(ReadError::Io)? {
             return Ok(out);
-        } else {
-            let e = std::io::Error::last_os_error();
-            if e.raw_os_error() != Some(libc::EINTR) {
-                return Err(ReadError::Io(e));
-            }
         }
     }
 }
@@ -792,19 +783,27 @@ fn read_until_eof_or_deadline(fd: c_int, pid: libc::pid_t) -> Result<Vec<u8>, Re
 fn read_to_end(fd: c_int) -> std::io::Result<Vec<u8>> {
     let mut out = Vec::new();
     let mut buf = [0u8; 8192];
-    loop {
-        // SAFETY: `buf` is writable for its length.
-        let n = unsafe { libc::read(fd, buf.as_mut_ptr().cast(), buf.len()) };
-        if n > 0 {
-            out.extend_from_slice(&buf[..n as usize]);
-        } else if n == 0 {
-            return Ok(out);
-        } else {
-            let e = std::io::Error::last_os_error();
-            if e.raw_os_error() != Some(libc::EINTR) {
-                return Err(e);
-            }
-        }
+    while !read_some(fd, &mut buf, &mut out)? {}
+    Ok(out)
+}
+
+/// One `read(2)` of `fd` through `buf`, appended to `out`: `Ok(true)` at
+/// the end of the file. A read that a signal interrupted (EINTR) read
+/// nothing and is no error: the caller reads again.
+fn read_some(fd: c_int, buf: &mut [u8], out: &mut Vec<u8>) -> std::io::Result<bool> {
+    // SAFETY: `buf` is writable for its length.
+    let n = unsafe { libc::read(fd, buf.as_mut_ptr().cast(), buf.len()) };
+    if n > 0 {
+        out.extend_from_slice(&buf[..n as usize]);
+        return Ok(false);
+    }
+    if n == 0 {
+        return Ok(true);
+    }
+    let e = std::io::Error::last_os_error();
+    match e.raw_os_error() {
+        Some(libc::EINTR) => Ok(false),
+        _ => Err(e),
     }
 }
 

@@ -470,6 +470,31 @@ pub(super) fn blocks_portable(key: &[u32; 8], nonce: [u32; 2], block: u64, out: 
     }
 }
 
+/// ChaCha's double rounds in both SIMD copies: a column round, then the
+/// diagonal round (rows b, c, d rotated left by 1, 2, 3 words within each
+/// block's 128-bit lane, the round, and back). `$qr` is the copy's quarter
+/// round over its `$groups` register groups, `$shuffle` its 32-bit
+/// shuffle within a lane: one text, so the two copies cannot drift apart.
+#[cfg(target_arch = "x86_64")]
+macro_rules! double_rounds {
+    ($qr:ident, $shuffle:ident, $groups:expr, $b:ident, $c:ident, $d:ident) => {
+        for _ in 0..DOUBLE_ROUNDS {
+            $qr!();
+            for g in 0..$groups {
+                $b[g] = $shuffle::<0b00_11_10_01>($b[g]);
+                $c[g] = $shuffle::<0b01_00_11_10>($c[g]);
+                $d[g] = $shuffle::<0b10_01_00_11>($d[g]);
+            }
+            $qr!();
+            for g in 0..$groups {
+                $b[g] = $shuffle::<0b10_01_00_11>($b[g]);
+                $c[g] = $shuffle::<0b01_00_11_10>($c[g]);
+                $d[g] = $shuffle::<0b00_11_10_01>($d[g]);
+            }
+        }
+    };
+}
+
 /// [`blocks_portable`] with AVX2: each register holds one row of two
 /// blocks (a 128-bit lane per block), four such groups run interleaved
 /// (two passes of eight blocks), the rotations by 16 and 8 are byte
@@ -541,22 +566,7 @@ pub(super) unsafe fn blocks_avx2(
                 }
             };
         }
-        for _ in 0..DOUBLE_ROUNDS {
-            // Column round, then the diagonal round: rows b, c, d rotated
-            // left by 1, 2, 3 words within each block's lane, and back.
-            qr!();
-            for g in 0..GROUPS {
-                b[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(b[g]);
-                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
-                d[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(d[g]);
-            }
-            qr!();
-            for g in 0..GROUPS {
-                b[g] = _mm256_shuffle_epi32::<0b10_01_00_11>(b[g]);
-                c[g] = _mm256_shuffle_epi32::<0b01_00_11_10>(c[g]);
-                d[g] = _mm256_shuffle_epi32::<0b00_11_10_01>(d[g]);
-            }
-        }
+        double_rounds!(qr, _mm256_shuffle_epi32, GROUPS, b, c, d);
         for g in 0..GROUPS {
             let ra = _mm256_add_epi32(a[g], a0);
             let rb = _mm256_add_epi32(b[g], b0);
@@ -651,22 +661,7 @@ pub(super) unsafe fn blocks_avx512(
             }
         };
     }
-    for _ in 0..DOUBLE_ROUNDS {
-        // Column round, then the diagonal round: rows b, c, d rotated left
-        // by 1, 2, 3 words within each block's lane, and back.
-        qr!();
-        for g in 0..GROUPS {
-            b[g] = _mm512_shuffle_epi32::<0b00_11_10_01>(b[g]);
-            c[g] = _mm512_shuffle_epi32::<0b01_00_11_10>(c[g]);
-            d[g] = _mm512_shuffle_epi32::<0b10_01_00_11>(d[g]);
-        }
-        qr!();
-        for g in 0..GROUPS {
-            b[g] = _mm512_shuffle_epi32::<0b10_01_00_11>(b[g]);
-            c[g] = _mm512_shuffle_epi32::<0b01_00_11_10>(c[g]);
-            d[g] = _mm512_shuffle_epi32::<0b00_11_10_01>(d[g]);
-        }
-    }
+    double_rounds!(qr, _mm512_shuffle_epi32, GROUPS, b, c, d);
     let dst = out.as_mut_ptr() as *mut __m512i;
     for g in 0..GROUPS {
         let ra = _mm512_add_epi32(a[g], a0);

@@ -156,19 +156,14 @@ impl ReadingScore {
     }
     /// NEPSO's eq. 28 rate minus the largest other one.
     pub fn shape(&self) -> f64 {
-        let Some(n) = self.nepso() else {
-            return f64::NAN;
-        };
-        let best_other = self
-            .methods
-            .iter()
-            .filter(|m| !m.is_nepso)
-            .map(MethodScore::eq28_rate)
-            .fold(f64::NEG_INFINITY, f64::max);
-        n.eq28_rate() - best_other
+        self.margin(MethodScore::eq28_rate)
     }
     /// NEPSO's walk rate minus the largest other one.
     pub fn walk_shape(&self) -> f64 {
+        self.margin(MethodScore::walk_rate)
+    }
+    /// NEPSO's `rate` minus the largest other method's (NaN without NEPSO).
+    fn margin(&self, rate: fn(&MethodScore) -> f64) -> f64 {
         let Some(n) = self.nepso() else {
             return f64::NAN;
         };
@@ -176,9 +171,9 @@ impl ReadingScore {
             .methods
             .iter()
             .filter(|m| !m.is_nepso)
-            .map(MethodScore::walk_rate)
+            .map(rate)
             .fold(f64::NEG_INFINITY, f64::max);
-        n.walk_rate() - best_other
+        rate(n) - best_other
     }
     /// Fisher's one-sided p of NEPSO's walk count against `m`'s.
     pub fn fisher_walk_p(&self, m: &MethodScore) -> Option<f64> {
