@@ -5,6 +5,7 @@
 //! committed CSVs (a changed copy changes them).
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::tiny::robot_tables;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -42,24 +43,16 @@ quantity = "mean best fitness"
 value = 0.00233984
 "#;
 
-const BIPED: &str = r#"
+const BIPED: &str = concat!(
+    r#"
 [experiment]
 name = "quick/tiny-biped"
 description = "a tiny CPG search"
 seed = 5
 runs = 2
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-t_pre = 0.1
-
-[interpretation]
-
+"#,
+    robot_tables!(),
+    r#"
 [[methods]]
 name = "NEPSO"
 algorithm = "nepso"
@@ -73,7 +66,8 @@ name = "PSO Variant 3"
 algorithm = "variant3"
 swarm = 3
 generations = 2
-"#;
+"#
+);
 
 fn nepso(args: &[&str], cwd: &Path) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_nepso"))

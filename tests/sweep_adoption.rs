@@ -7,6 +7,7 @@
 //! rule's.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::tiny::robot_tables;
 use crate::support::tiny::BIPED;
 use nepso::stats::fisher_exact_greater;
 use std::path::Path;
@@ -28,24 +29,16 @@ name = "leader"
 "interpretation.sampling" = "bounding_box"
 "#;
 
-const CONTEXT: &str = r#"
+const CONTEXT: &str = concat!(
+    r#"
 [experiment]
 name = "adoption-context"
 seed = 9
 runs = 2
 seeding = "paired"
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-t_pre = 0.1
-
-[interpretation]
-
+"#,
+    robot_tables!(),
+    r#"
 [[methods]]
 name = "CMA-ES (not in paper)"
 algorithm = "cmaes"
@@ -58,7 +51,8 @@ name = "Random search (not in paper)"
 algorithm = "random"
 swarm = 4
 generations = 3
-"#;
+"#
+);
 
 const SPHERE: &str = r#"
 [experiment]

@@ -17,18 +17,7 @@ fn scenario(share: bool, extra_cases: &str) -> String {
 name = "tiny-share"
 seed = 1
 runs = 1
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-t_pre = 0.1
-
-[interpretation]
-
+{robot}
 [[methods]]
 name = "Canonical PSO"
 algorithm = "canonical"
@@ -91,7 +80,8 @@ name = "around"
 "interpretation.sampling" = "around_entries"
 "interpretation.bandwidth_h" = 0.05
 {extra_cases}
-"#
+"#,
+        robot = crate::support::tiny::ROBOT
     )
 }
 

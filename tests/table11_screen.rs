@@ -5,30 +5,22 @@
 //! block shares no seed with the screen's.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::tiny::robot_tables;
 use nepso::experiment::{self, RunOptions};
 use nepso::study::sweep::folders::FolderReading;
 use nepso::study::sweep::{folder_readings, run_folders, table11, FolderOptions, Sweep};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-const TINY: &str = r#"
+const TINY: &str = concat!(
+    r#"
 [experiment]
 name = "tiny-table11"
 seed = 1
 runs = 1
-
-[problem]
-kind = "biped"
-
-[biped]
-isolate = false
-
-[biped.sim]
-# Short enough that some candidates are still up at T_pre (eq. 28).
-t_pre = 0.1
-
-[interpretation]
-
+"#,
+    robot_tables!(),
+    r#"
 [[methods]]
 name = "Canonical PSO"
 algorithm = "canonical"
@@ -87,7 +79,8 @@ runs = 2
 
 [sweep.axes]
 "biped.fitness.eq28_min_forward" = [0.1]
-"#;
+"#
+);
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
