@@ -4,36 +4,7 @@ use crate::experiment::best_params::{self, BestParams};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
-/// A CSV as header + rows of strings (the committed tables of the
-/// studies, read by name).
-pub(crate) struct CsvTable {
-    /// The column names.
-    pub header: Vec<String>,
-    /// The rows, as text.
-    pub rows: Vec<Vec<String>>,
-}
-
-impl CsvTable {
-    /// Read `path`.
-    pub(crate) fn load(path: &Path) -> Result<Self> {
-        let mut rdr =
-            csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-        let header = rdr.headers()?.iter().map(String::from).collect();
-        let mut rows = Vec::new();
-        for (i, r) in rdr.records().enumerate() {
-            let r = r.with_context(|| format!("{}: row {}", path.display(), i + 2))?;
-            rows.push(r.iter().map(String::from).collect());
-        }
-        Ok(CsvTable { header, rows })
-    }
-    /// The index of column `name`.
-    pub(crate) fn col(&self, name: &str) -> Result<usize> {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("no column `{name}`"))
-    }
-}
+pub(crate) use crate::experiment::csv_text::CsvTable;
 
 impl CsvTable {
     /// The rows whose column `col` is `value`.

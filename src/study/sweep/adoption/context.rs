@@ -5,6 +5,7 @@
 //! by its torso_x + S_max.
 
 use super::super::table11::{MethodScore, RunEnd};
+use crate::experiment::csv_text::CsvTable;
 use crate::experiment::scenario::LoadedScenario;
 use crate::experiment::setup::Experiment;
 use crate::experiment::store::{self, OutDir, RunRecord};
@@ -78,25 +79,6 @@ pub(crate) fn folder_rows(scenario: &Path, dir: &Path) -> Result<Vec<ContextRow>
 /// The label of pycma's row.
 pub(crate) const PYCMA: &str = "pycma (not in paper)";
 
-fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
-    let mut rdr =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let header = rdr.headers()?.iter().map(String::from).collect();
-    let mut rows = Vec::new();
-    for (i, r) in rdr.records().enumerate() {
-        let r = r.with_context(|| format!("{}: row {}", path.display(), i + 2))?;
-        rows.push(r.iter().map(String::from).collect());
-    }
-    Ok((header, rows))
-}
-
-fn column(header: &[String], name: &str, path: &Path) -> Result<usize> {
-    header
-        .iter()
-        .position(|h| h == name)
-        .with_context(|| format!("{}: no column `{name}`", path.display()))
-}
-
 fn number(cell: &str, what: &str, path: &Path) -> Result<f64> {
     cell.parse()
         .with_context(|| format!("{}: {what} `{cell}` is not a number", path.display()))
@@ -110,8 +92,8 @@ pub(crate) fn pycma_row(dir: &Path) -> Result<Option<ContextRow>> {
     if !runs_path.exists() {
         return Ok(None);
     }
-    let (h, rows) = read_csv(&runs_path)?;
-    let c = |n: &str| column(&h, n, &runs_path);
+    let t = CsvTable::load(&runs_path)?;
+    let (c, rows) = (|n: &str| t.col(n), &t.rows);
     let (run, evals, fin, tag, tx, sm) = (
         c("run")?,
         c("evaluations")?,
@@ -123,7 +105,7 @@ pub(crate) fn pycma_row(dir: &Path) -> Result<Option<ContextRow>> {
     let mut ends = Vec::new();
     let mut order = Vec::new();
     let mut evaluations = 0usize;
-    for r in &rows {
+    for r in rows {
         let gait = match (r[tx].as_str(), r[sm].as_str()) {
             ("", _) | (_, "") => None,
             (x, s) => Some((
@@ -143,10 +125,10 @@ pub(crate) fn pycma_row(dir: &Path) -> Result<Option<ContextRow>> {
     let curves_path = dir.join("curves.csv");
     let mut by_run: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     if curves_path.exists() {
-        let (h, rows) = read_csv(&curves_path)?;
-        let c = |n: &str| column(&h, n, &curves_path);
+        let t = CsvTable::load(&curves_path)?;
+        let (c, rows) = (|n: &str| t.col(n), &t.rows);
         let (run, evals, best) = (c("run")?, c("evaluations")?, c("best_fitness")?);
-        for r in &rows {
+        for r in rows {
             by_run.entry(r[run].clone()).or_default().push((
                 number(&r[evals], "evaluations", &curves_path)?,
                 number(&r[best], "best_fitness", &curves_path)?,

@@ -4,7 +4,7 @@
 use super::context::{mann_whitney_two_sided, ContextRow, PYCMA};
 use super::rule::{self, candidate_passes, claims_at_alpha, PsoTests};
 use super::Adoption;
-use crate::experiment::csv_text::field;
+use crate::experiment::csv_text::{field, num, opt};
 use crate::plot::{BandSeries, Panel, RateGroup};
 use crate::stats::Describe;
 use crate::study::sweep::folders::FolderReading;
@@ -14,18 +14,6 @@ use crate::study::sweep::table11::{
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        v.to_string()
-    }
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map(num).unwrap_or_default()
-}
 
 fn yes(b: bool) -> &'static str {
     if b {

@@ -1,22 +1,10 @@
 //! The screen's CSV tables: the score table and the power table.
 
 use super::score::{ranking, ReadingScore};
-use crate::experiment::csv_text::field;
+use crate::experiment::csv_text::{field, num, opt};
 use crate::stats::{fisher_detectable_rate, Describe};
 use crate::study::sweep::spec::RankBy;
 use std::fmt::Write as _;
-
-fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        v.to_string()
-    }
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map(num).unwrap_or_default()
-}
 
 /// The score table: one row per (reading, method), readings in rank order.
 pub fn table_csv(scores: &[ReadingScore], rank: RankBy) -> String {
