@@ -79,6 +79,12 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     }
     let out = args.out.clone().unwrap_or_else(|| sw.default_out());
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    // One writer per sweep folder, for the whole command (`--estimate` only
+    // reads, and may run beside the sweep it estimates).
+    let _lock = match args.estimate {
+        false => Some(nepso::experiment::lock::FolderLock::acquire(&out)?),
+        true => None,
+    };
     nepso::experiment::install_interrupt_handler();
     if sw.spec.folders {
         return folder_sweep(&sw, &out, only, args);
@@ -93,8 +99,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let res = run_sweep(&sw, &opts)?;
     let scores = score::score(&res, &sw.spec)?;
     score::write_files(&out, &res, &sw.spec, &scores)?;
-    std::fs::copy(&args.sweep, out.join("sweep.toml"))
-        .with_context(|| format!("copying {}", args.sweep.display()))?;
+    copy_sweep_file(&args.sweep, &out)?;
     let rate = res.readings.len() as f64 / res.seconds.max(1e-9);
     eprintln!(
         "{} readings ({} distinct jobs, {} runs) in {:.1} s: {:.1} readings/s, {:.0} runs/s -> {}",
@@ -133,8 +138,7 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
         print!("{text}");
         return Ok(());
     }
-    std::fs::copy(&args.sweep, out.join("sweep.toml"))
-        .with_context(|| format!("copying {}", args.sweep.display()))?;
+    copy_sweep_file(&args.sweep, out)?;
     if !args.score_only {
         let outcome = run_folders(
             &readings,
@@ -182,4 +186,10 @@ fn folder_sweep(sw: &Sweep, out: &Path, only: Option<Vec<String>>, args: &SweepA
         }
     }
     Ok(())
+}
+
+/// Copy the sweep file to `out/sweep.toml`, atomically.
+fn copy_sweep_file(sweep: &Path, out: &Path) -> Result<()> {
+    let text = std::fs::read(sweep).with_context(|| format!("reading {}", sweep.display()))?;
+    nepso::experiment::store::write_atomic(&out.join("sweep.toml"), &text)
 }

@@ -50,21 +50,22 @@ pub fn write_gait(problem: &BipedProblem, params: &[f64], dir: &Path, stem: &str
     let o = problem.outcome_in_process(params, Some(&mut traj));
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = trajectory_path(dir, stem);
-    let f = std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
-    traj.write_csv(std::io::BufWriter::new(f), EVERY)?;
+    // Atomically, as every output (about 1 MB in memory).
+    let mut csv = Vec::new();
+    traj.write_csv(&mut csv, EVERY)?;
+    super::store::write_atomic(&path, &csv)?;
     let title = format!("{stem}: {} fitness {:.3}", o.tag, o.value);
-    crate::plot::gait::render_gait(
-        &traj,
-        &problem.config().model,
-        &dir.join(format!("{stem}-gait")),
-        &title,
-    )
+    super::write::figure(&dir.join(format!("{stem}-gait")), |base| {
+        crate::plot::gait::render_gait(&traj, &problem.config().model, base, &title)
+    })
 }
 
 /// Write `run/gaits/` again from `run/best-params.csv` and the robot of
 /// `run/scenario.toml`: what `nepso run` wrote there, bit for bit (the
 /// episode is deterministic). Returns the trajectory files written.
 pub fn rebuild(run: &Path) -> Result<Vec<PathBuf>> {
+    // One writer per folder: not while a `nepso run` writes `run`.
+    let _lock = super::lock::FolderLock::acquire(run)?;
     let scenario = run.join("scenario.toml");
     let loaded = LoadedScenario::load(&scenario)?;
     let Some(cfg) = loaded.scenario.biped.clone().or_else(|| {

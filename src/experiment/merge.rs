@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 /// Merge the slices in `dirs` into `out`; every (method, run) job must be in
 /// one of them, all of the same scenario (same content hash). `mean_time_us`
 /// is left empty unless `timing`, the scenario's `timing` and every slice
-/// (none was run with `--no-timing`) allow it.
+/// (none was run with `--no-timing`) allow it. `out` is locked while it is
+/// written ([`super::lock`]).
 pub fn merge(out: &Path, dirs: &[PathBuf], timing: bool) -> Result<Summary> {
     if dirs.is_empty() {
         bail!("nothing to merge: give at least one slice folder");
@@ -41,6 +42,8 @@ pub fn merge(out: &Path, dirs: &[PathBuf], timing: bool) -> Result<Summary> {
         }
     }
     let target = OutDir::new(out);
+    // One writer per folder: the target is locked while it is written.
+    let _lock = super::lock::FolderLock::acquire(out)?;
     target.prepare(&exp.loaded.text, &exp.hash)?;
     let mut missing = Vec::new();
     for job in exp.all_jobs() {

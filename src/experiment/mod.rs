@@ -22,6 +22,7 @@ pub(crate) mod curves;
 pub mod gaits;
 pub(crate) mod job;
 pub mod limits;
+pub mod lock;
 pub(crate) mod merge;
 pub mod outputs;
 pub mod param_file;
@@ -33,6 +34,7 @@ pub(crate) mod setup;
 pub mod store;
 pub(crate) mod summary;
 pub mod trace;
+pub(crate) mod write;
 
 pub use job::{parse_runs, parse_shard, Job, Selection};
 pub use merge::merge;
@@ -40,3 +42,4 @@ pub use runner::{install_interrupt_handler, run, stop_requested, RunOptions, Run
 pub use scenario::{LoadedScenario, Scenario, ScenarioError, Seeding};
 pub use setup::{Experiment, ProblemInstance};
 pub use summary::{Summary, SummaryRow};
+pub use write::WriteError;

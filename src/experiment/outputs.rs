@@ -70,22 +70,18 @@ pub fn write_all(
         Direction::Minimize => "mean best fitness (lower is better)",
         Direction::Maximize => "mean best fitness (higher is better)",
     };
-    match biped {
+    // Atomically, through temporary files, as every output.
+    super::write::figure(&dir.join("convergence"), |stem| match biped {
         // Fig. 17 as the paper draws it, and better: one search per seed.
-        Some(_) => crate::plot::bands(
-            &dir.join("convergence"),
-            &title,
-            &[search_panel(exp, records)],
-            1,
-        ),
+        Some(_) => crate::plot::bands(stem, &title, &[search_panel(exp, records)], 1),
         None => crate::plot::convergence(
-            &dir.join("convergence"),
+            stem,
             &title,
             y_label,
             &series,
             direction == Direction::Maximize,
         ),
-    }
+    })
     .context("drawing the convergence figure")?;
     if let Some(b) = biped {
         let best = best_per_method(exp, records, direction);

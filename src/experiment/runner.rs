@@ -2,6 +2,7 @@
 //! generation, resumable, interruptible.
 
 use super::job::{Job, Selection};
+use super::lock::FolderLock;
 use super::outputs;
 use super::progress::Progress;
 use super::seeding::start_job;
@@ -9,6 +10,7 @@ use super::setup::Experiment;
 use super::store::{self, Checkpoint, CurveRow, OutDir, RunRecord};
 use super::summary::Summary;
 use super::trace::Tracer;
+use super::write;
 use anyhow::{bail, Context, Result};
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -118,8 +120,22 @@ pub enum RunOutcome {
 }
 
 /// Run the selected jobs of `exp` into `opts.out`, then write the outputs if
-/// every job of the scenario is finished.
+/// every job of the scenario is finished. The folder is locked for the call
+/// ([`super::lock`]): a second writer is refused at once. A write that fails
+/// (no space) stops the run with an error that names the file and says to
+/// free space and resume ([`super::WriteError`]).
 pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
+    let _lock = FolderLock::acquire(&opts.out)?;
+    run_locked(exp, opts).map_err(|e| {
+        write::advise(
+            e,
+            "run the same command with --resume: every job goes on from its last \
+             checkpoint, to the same results",
+        )
+    })
+}
+
+fn run_locked(exp: &Experiment, opts: &RunOptions) -> Result<RunOutcome> {
     let out = OutDir::new(&opts.out);
     if opts.force {
         out.wipe()?;

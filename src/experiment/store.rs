@@ -18,7 +18,6 @@ use crate::seed::SearchRng;
 use anyhow::{bail, Context, Result};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// One row of `curves.csv`: the best so far after a generation.
@@ -236,21 +235,12 @@ impl OutDir {
     }
 }
 
-/// Write `bytes` to `path` atomically: `path.tmp`, fsync, rename.
+/// Write `bytes` to `path` atomically: `path.tmp`, fsync, rename. A failed
+/// write (no space, an I/O error) removes `path.tmp`, leaves `path` as it
+/// was and returns a [`super::WriteError`] that names the file, the cause in
+/// words and what to do.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    {
-        let mut f =
-            fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-        f.write_all(bytes)
-            .with_context(|| format!("writing {}", tmp.display()))?;
-        f.sync_all()
-            .with_context(|| format!("syncing {}", tmp.display()))?;
-    }
-    fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
-    Ok(())
+    Ok(super::write::atomic(path, bytes)?)
 }
 
 /// Serialise `value` as CBOR atomically to `path`.

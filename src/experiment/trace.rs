@@ -234,7 +234,7 @@ pub fn trace_csv(records: &[super::store::RunRecord]) -> String {
 /// Write `trace.csv` and the trace figure `trace.svg/.png` into `dir`.
 pub fn write(records: &[super::store::RunRecord], dir: &std::path::Path) -> anyhow::Result<()> {
     super::store::write_atomic(&dir.join("trace.csv"), trace_csv(records).as_bytes())?;
-    figure(records, &dir.join("trace"))
+    super::write::figure(&dir.join("trace"), |stem| figure(records, stem))
 }
 
 /// The trace figure at `stem` (`.svg`, `.png`): per generation, the median

@@ -37,6 +37,8 @@ pub fn report_seed(scenario_seed: u64) -> u64 {
 /// Rewrite `dir/best-params.csv` with the robustness columns (`n` draws at
 /// relative size `rel`); returns the new text.
 pub fn add_robustness_columns(dir: &Path, n: usize, rel: f64) -> Result<String> {
+    // One writer per folder (a `nepso run` still writing `dir` refuses this).
+    let _lock = crate::experiment::lock::FolderLock::acquire(dir)?;
     let scen = dir.join("scenario.toml");
     let text = std::fs::read_to_string(&scen)
         .with_context(|| format!("reading {} (a `nepso run` output folder?)", scen.display()))?;

@@ -1,6 +1,8 @@
 //! Fixtures the integration tests share (`crate::support::...`); the
 //! benches include single files of them with `#[path]`.
 
+#[cfg(feature = "cli")]
+pub mod folders;
 #[cfg(feature = "biped")]
 pub mod ode_abort;
 #[cfg(feature = "biped")]

@@ -228,6 +228,15 @@ impl Progress<'_> {
 
 /// Run the readings of `sweep`.
 pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepResults> {
+    // The progress file's folder has one writer (`experiment::lock`).
+    let folder = opts
+        .progress_file
+        .as_deref()
+        .and_then(std::path::Path::parent);
+    let _lock = match folder {
+        Some(dir) => Some(crate::experiment::lock::FolderLock::acquire(dir)?),
+        None => None,
+    };
     let mut readings = sweep.readings()?;
     if let Some(only) = &opts.only {
         sweep.check_names(only)?;

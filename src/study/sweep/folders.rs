@@ -336,6 +336,8 @@ fn adopt_other_run_count(dir: &Path, exp: &Experiment) -> Result<()> {
     if same != *exp.scenario() || old.content_hash() != stored {
         return Ok(());
     }
+    // It rewrites the folder: one writer per folder.
+    let _lock = crate::experiment::lock::FolderLock::acquire(dir)?;
     for job in old_jobs(&old.scenario) {
         let (rec, ck) = (out.record_path(job), out.checkpoint_path(job));
         if job.run >= runs {
@@ -544,7 +546,14 @@ fn run_slice(r: &FolderReading, run: usize, threads: usize) -> Result<RunOutcome
         generation_delay: None,
         trace: false,
     };
-    runner::run(&r.exp, &opts).with_context(|| format!("reading `{}`, run {run}", r.spec.name))
+    runner::run(&r.exp, &opts)
+        .map_err(|e| {
+            crate::experiment::write::advise(
+                e,
+                "run the same command again: every reading goes on from its last checkpoints",
+            )
+        })
+        .with_context(|| format!("reading `{}`, run {run}", r.spec.name))
 }
 
 /// Run every (round, reading) slice not yet finished, round by round.

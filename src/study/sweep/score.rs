@@ -368,9 +368,10 @@ pub fn write_files(
     spec: &SweepSection,
     scores: &[ReadingScore],
 ) -> Result<()> {
+    // Under the sweep folder's lock, atomically.
+    let _lock = crate::experiment::lock::FolderLock::acquire(out)?;
     let write = |file: &str, text: String| -> Result<()> {
-        let p = out.join(file);
-        std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))
+        crate::experiment::store::write_atomic(&out.join(file), text.as_bytes())
     };
     write("sweep.csv", sweep_csv(res, spec, scores))?;
     write("readings.csv", readings_csv(res, spec, scores))?;

@@ -70,6 +70,8 @@ pub fn write_screen(
     threads: Option<usize>,
     progress: bool,
 ) -> Result<(Vec<table11::ReadingScore>, String)> {
+    // The sweep's own files are written under its folder's lock.
+    let _lock = crate::experiment::lock::FolderLock::acquire(out)?;
     let mut scores = Vec::new();
     for r in readings {
         if let Some(s) = table11::score_reading(r, true)? {

@@ -104,6 +104,7 @@ pub(crate) fn fit_rows(
     };
     let dir = PathBuf::from(format!("{}-table69", out.display()));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let _lock = crate::experiment::lock::FolderLock::acquire(&dir)?;
     let res = run_sweep(
         &fit,
         &SweepOptions {

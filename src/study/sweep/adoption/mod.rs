@@ -249,6 +249,8 @@ pub fn write_all(
     threads: Option<usize>,
     progress: bool,
 ) -> Result<Adoption> {
+    // The sweep's own files are written under its folder's lock.
+    let _lock = crate::experiment::lock::FolderLock::acquire(out)?;
     let a = score(sweep, spec, readings, out, threads, progress)?;
     let file = |suffix: &str| PathBuf::from(format!("{}{suffix}", out.display()));
     let write = |suffix: &str, text: String| {
