@@ -29,7 +29,8 @@ enum Command {
     Reproduce(cli::reproduce::ReproduceArgs),
     /// List the scenario files.
     Scenarios(cli::inspect::ScenariosArgs),
-    /// Validate scenario files without running them.
+    /// Validate scenario files without running them, or check a results
+    /// folder's records and checkpoints (`--quarantine` moves bad ones aside).
     Check(cli::inspect::CheckArgs),
     /// Evaluate one CPG parameter vector on the biped.
     Evaluate(cli::evaluate::EvaluateArgs),

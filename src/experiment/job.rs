@@ -17,6 +17,20 @@ impl Job {
     pub fn stem(&self) -> String {
         format!("m{:02}-r{:04}", self.method, self.run)
     }
+
+    /// The job whose [`Job::stem`] is `stem` exactly, if any.
+    pub fn from_stem(stem: &str) -> Option<Job> {
+        let (m, r) = stem.strip_prefix('m')?.split_once("-r")?;
+        let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+        if !digits(m) || !digits(r) {
+            return None;
+        }
+        let job = Job {
+            method: m.parse().ok()?,
+            run: r.parse().ok()?,
+        };
+        (job.stem() == stem).then_some(job)
+    }
 }
 
 /// Which jobs of a scenario a process runs.
@@ -140,5 +154,29 @@ mod tests {
             Selection::Shard { index: 1, count: 4 }
         );
         assert_eq!(Job { method: 1, run: 7 }.stem(), "m01-r0007");
+    }
+
+    #[test]
+    fn stems_read_back() {
+        for j in [
+            Job { method: 1, run: 7 },
+            Job {
+                method: 123,
+                run: 45678,
+            },
+        ] {
+            assert_eq!(Job::from_stem(&j.stem()), Some(j));
+        }
+        for bad in [
+            "m1-r0007",
+            "m01-r7",
+            "m01-r+007",
+            "m01r0007",
+            "x01-r0007",
+            "m01-r0007.cbor",
+            "",
+        ] {
+            assert_eq!(Job::from_stem(bad), None, "{bad}");
+        }
     }
 }

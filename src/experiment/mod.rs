@@ -17,6 +17,8 @@
 
 pub mod best_params;
 pub(crate) mod budget;
+pub(crate) mod cbor;
+pub mod check;
 pub(crate) mod csv_text;
 pub(crate) mod curves;
 pub mod gaits;

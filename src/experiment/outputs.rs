@@ -24,8 +24,10 @@ pub fn load_records(exp: &Experiment, out: &OutDir) -> Result<Vec<RunRecord>> {
         let path = out.record_path(job);
         match store::load::<RunRecord>(&path)? {
             Some(r) => {
-                if r.scenario_hash != exp.hash || r.method_index != job.method || r.run != job.run {
-                    bail!("{} belongs to another scenario or job", path.display());
+                let method = &exp.scenario().methods[job.method].name;
+                if let Some(why) = r.foreign(&exp.hash, job, method) {
+                    let way_out = store::FileKind::Record.way_out(&path);
+                    bail!("{}: {why}; {way_out}", path.display());
                 }
                 records.push(r);
             }

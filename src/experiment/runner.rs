@@ -293,15 +293,9 @@ fn generation_delay(_opts: &RunOptions) {
 fn resume_or_start(exp: &Experiment, job: Job, ckpt_path: &std::path::Path) -> Result<Checkpoint> {
     let method = &exp.scenario().methods[job.method];
     if let Some(c) = store::load::<Checkpoint>(ckpt_path)? {
-        if c.scenario_hash != exp.hash
-            || c.method != method.name
-            || c.method_index != job.method
-            || c.run != job.run
-        {
-            bail!(
-                "{} belongs to another scenario or job; delete it or use --force",
-                ckpt_path.display()
-            );
+        if let Some(why) = c.foreign(&exp.hash, job, &method.name) {
+            let way_out = store::FileKind::Checkpoint.way_out(ckpt_path);
+            bail!("{}: {why}; {way_out}", ckpt_path.display());
         }
         return Ok(c);
     }

@@ -2,6 +2,8 @@
 //! benches include single files of them with `#[path]`.
 
 #[cfg(feature = "cli")]
+pub mod disk;
+#[cfg(feature = "cli")]
 pub mod folders;
 #[cfg(feature = "biped")]
 pub mod ode_abort;
