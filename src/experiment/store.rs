@@ -397,7 +397,7 @@ pub enum DecodeError {
 
 /// Decode `bytes`, the content of a file of `kind`. On failure the error
 /// says what is wrong, from a walk over the CBOR headers
-/// ([`super::cbor::shape`]) and the kind of ciborium's error, never from
+/// (`cbor::shape`) and the kind of ciborium's error, never from
 /// its debug format: a length no file reaches, a byte no CBOR item starts
 /// with and too deep a nesting are what the walk finds; the bytes end
 /// early (a write cut short) only when the decoder, too, read up to their
