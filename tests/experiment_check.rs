@@ -20,6 +20,7 @@
 //! first checkpoint): a truncated checkpoint and one of another job.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::disk::plain;
 use crate::support::tiny::BIPED;
 use nepso::experiment::store::{self, FileKind, RunRecord};
 use std::collections::BTreeMap;
@@ -57,25 +58,6 @@ fn fails(args: &[&str]) -> String {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// Pieces of Rust's debug format of the decoder's errors, which a user
-/// must never see.
-const DUMPS: &[&str] = &[
-    "Error {",
-    "Semantic(",
-    "Io(",
-    "Syntax(",
-    "kind: ",
-    "RecursionLimitExceeded",
-    "UnexpectedEof",
-    "failed to fill whole buffer",
-];
-
-fn plain(text: &str) {
-    for d in DUMPS {
-        assert!(!text.contains(d), "a debug dump ({d}) in:\n{text}");
-    }
 }
 
 /// A file's content as the comparison sees it: bytes, or (a run record)
