@@ -132,14 +132,10 @@ fn sigkilled_workers_change_no_outcome() {
                 continue;
             };
             seen.extend(procs::workers());
-            if procs::state(pid) == Some('Z') {
+            if !procs::signal_worker(pid, libc::SIGKILL) {
                 continue;
             }
-            // SAFETY: `pid` is a live child of this process (a worker the
-            // sandbox has not reaped, so its pid cannot have been reused).
-            if unsafe { libc::kill(pid, libc::SIGKILL) } == 0 {
-                killed.push(pid);
-            }
+            killed.push(pid);
             // A new worker before the next kill, so that no kill hits the
             // one-off child that re-runs the vector the worker died on.
             let before = procs::workers();
@@ -199,12 +195,11 @@ fn a_sigstopped_worker_costs_its_candidate_only() {
         // batch has many candidates left.
         let mut pid = None;
         wait_for(&done, Duration::from_secs(30), || {
-            pid = stable_worker(&BTreeSet::new());
+            pid =
+                stable_worker(&BTreeSet::new()).filter(|&w| procs::signal_worker(w, libc::SIGSTOP));
             pid.is_some()
         });
-        let pid = pid.expect("a worker while the call runs");
-        // SAFETY: `pid` is a live worker of this process, not yet reaped.
-        assert_eq!(unsafe { libc::kill(pid, libc::SIGSTOP) }, 0);
+        let pid = pid.expect("a worker stopped while the call runs");
         let stopped_seen = wait_for(&done, Duration::from_secs(5), || {
             procs::state(pid) == Some('T')
         });

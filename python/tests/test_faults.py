@@ -71,6 +71,27 @@ def live_child(pid):
     return bool(st) and st[0] == os.getpid() and st[1] != "Z"
 
 
+def signal_worker(pid, sig):
+    """Send ``sig`` to ``pid`` only while it is still one of this process's
+    live workers; False when it has gone. A worker can exit (the call ends,
+    or the pool retires it) between being seen and being signalled, and its
+    pid can then be reused; the pidfd pins the process, so the check made
+    after opening it is about the process the signal reaches."""
+    try:
+        fd = os.pidfd_open(pid)
+    except ProcessLookupError:
+        return False
+    try:
+        if not (live_child(pid) and holds_socket(pid)):
+            return False
+        signal.pidfd_send_signal(fd, sig)
+        return True
+    except ProcessLookupError:
+        return False
+    finally:
+        os.close(fd)
+
+
 def stable_worker(skip=()):
     first = workers()
     time.sleep(0.005)
@@ -119,9 +140,8 @@ def test_sigkilled_workers_change_no_result():
         if pid is None:
             continue
         seen |= workers()
-        if _stat(pid) and _stat(pid)[1] == "Z":
+        if not signal_worker(pid, signal.SIGKILL):
             continue
-        os.kill(pid, signal.SIGKILL)
         killed.append(pid)
         # A new worker before the next kill, so that no kill hits the
         # one-off child that re-runs the vector the worker died on.
@@ -149,12 +169,12 @@ def test_a_sigstopped_worker_costs_its_candidate_only():
         want = exact(biped.evaluate_many(params, CONFIG, on_crash="worst"))
         assert not any(r["branch"] == "failed:crashed" for r in want)
         th, box = in_thread(params, on_crash="worst")
-        pid = None
+        pid, sent = None, False
         t = time.monotonic()
-        while pid is None and th.is_alive() and time.monotonic() - t < 30:
+        while not sent and th.is_alive() and time.monotonic() - t < 30:
             pid = stable_worker()
-        assert pid is not None, "no worker while the call ran"
-        os.kill(pid, signal.SIGSTOP)
+            sent = pid is not None and signal_worker(pid, signal.SIGSTOP)
+        assert sent, "no worker could be stopped while the call ran"
         stopped = False
         t = time.monotonic()
         while th.is_alive() and time.monotonic() - t < 5:

@@ -82,3 +82,35 @@ pub fn rss_bytes(pid: i32) -> u64 {
         .and_then(|v| v.split_whitespace().next()?.parse::<u64>().ok())
         .map_or(0, |kb| kb * 1024)
 }
+
+/// Send `sig` to `pid` only while it is still one of this process's live
+/// workers; false when it has gone. A worker can exit (the call ends, or
+/// the sandbox retires and reaps it) between being seen and being
+/// signalled, and its pid can then be reused. A pidfd pins the process, so
+/// the check made after opening it is about the process the signal
+/// reaches (plain `kill(pid)` after a check cannot promise that).
+pub fn signal_worker(pid: i32, sig: i32) -> bool {
+    // SAFETY: pidfd_open takes a pid and flags and returns a new descriptor
+    // or -1; no memory is passed.
+    let fd = unsafe { libc::syscall(libc::SYS_pidfd_open, pid, 0) };
+    if fd < 0 {
+        return false;
+    }
+    let fd = fd as i32;
+    let sent = is_live_child(pid)
+        && holds_socket(pid)
+        // SAFETY: `fd` is the pidfd opened above; a null siginfo asks for
+        // the same as kill(2).
+        && unsafe {
+            libc::syscall(
+                libc::SYS_pidfd_send_signal,
+                fd,
+                sig,
+                std::ptr::null::<libc::siginfo_t>(),
+                0,
+            )
+        } == 0;
+    // SAFETY: `fd` is ours and closed once.
+    unsafe { libc::close(fd) };
+    sent
+}
