@@ -1,7 +1,10 @@
 //! The Matsuoka oscillator and the CPG network against derived values.
 #![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
-use nepso::cpg::oscillator::measure_free;
-use nepso::cpg::{CpgConfig, CpgNetwork, MatsuokaConstants, ParamSpace, Tau1Range};
+use nepso::cpg::oscillator::{measure_free, rk4_step};
+use nepso::cpg::{
+    CpgConfig, CpgNetwork, CpgParams, MatsuokaConstants, OscState, OutputMapping, ParamSpace,
+    Tau1Range,
+};
 
 /// Matsuoka (2011, "Analysis of a neural oscillator", Biol. Cybern. 104)
 /// approximates the free oscillator's angular frequency by
@@ -82,24 +85,75 @@ fn sample_params(space: &ParamSpace) -> Vec<f64> {
         .collect()
 }
 
+/// The network's step written out in full: all eleven oscillators
+/// integrated one by one, the right leg's with gamma -> 1 - gamma done by
+/// exchanging the centre's neurons (what `CpgNetwork::step` did before it
+/// took the right leg from the left one).
+fn full_step(
+    cfg: &CpgConfig,
+    p: &CpgParams,
+    center: &mut OscState,
+    joints: &mut [OscState; 10],
+    h: f64,
+) {
+    let k = &cfg.constants;
+    let hc = cfg.h_c_scale * p.center_u01;
+    let (a, b) = (center.p1(), center.p2());
+    *center = rk4_step(center, k, p.tau1, p.center_c, 0.0, 0.0, h);
+    for (i, s) in joints.iter_mut().enumerate() {
+        let jp = &p.joints[i % 5];
+        let g = jp.gamma;
+        let (a, b) = if i < 5 { (a, b) } else { (b, a) };
+        let g1 = hc * g * a + hc * (1.0 - g) * b;
+        let g2 = hc * g * b + hc * (1.0 - g) * a;
+        *s = rk4_step(s, k, p.tau1, jp.c, g1, g2, h);
+    }
+}
+
+fn bits(s: &OscState) -> [u64; 4] {
+    [s.x1, s.x2, s.v1, s.v2].map(f64::to_bits)
+}
+
 #[test]
 fn right_leg_mirrors_left_leg_exactly() {
     let space = ParamSpace::new(Tau1Range::Narrow);
-    let p = space.decode(&sample_params(&space));
-    let mut net = CpgNetwork::new(CpgConfig::default(), p);
-    for _ in 0..3000 {
-        net.step(0.001);
-        for j in 0..5 {
-            let (l, r) = (net.joint(j), net.joint(j + 5));
-            assert_eq!(l.x1.to_bits(), r.x2.to_bits());
-            assert_eq!(l.x2.to_bits(), r.x1.to_bits());
-            assert_eq!(l.v1.to_bits(), r.v2.to_bits());
+    let mid = sample_params(&space);
+    // The sample point, and the box's corners in a pattern (extreme tonic
+    // inputs and couplings, where the states grow large).
+    let lower: Vec<f64> = space.specs().iter().map(|s| s.lower).collect();
+    let upper: Vec<f64> = space.specs().iter().map(|s| s.upper).collect();
+    let zigzag: Vec<f64> = (0..mid.len())
+        .map(|i| if i % 2 == 0 { lower[i] } else { upper[i] })
+        .collect();
+    let outputs = [
+        OutputMapping::NeuronWeights,
+        OutputMapping::SideGainsDifference,
+        OutputMapping::SideGainsSum,
+    ];
+    for (x, output) in [&mid, &upper, &zigzag].into_iter().zip(outputs) {
+        let p = space.decode(x);
+        let cfg = CpgConfig {
+            output,
+            ..CpgConfig::default()
+        };
+        let mut net = CpgNetwork::new(cfg, p);
+        let mut center = *net.center();
+        let mut joints: [OscState; 10] = std::array::from_fn(|i| *net.joint(i));
+        for step in 0..3000 {
+            net.step(0.001);
+            full_step(&cfg, &p, &mut center, &mut joints, 0.001);
+            assert_eq!(bits(net.center()), bits(&center), "centre, step {step}");
+            for (j, s) in joints.iter().enumerate() {
+                assert_eq!(bits(net.joint(j)), bits(s), "joint {j}, step {step}");
+            }
+            for j in 0..5 {
+                let (l, r) = (net.joint(j), net.joint(j + 5));
+                assert_eq!(l.x1.to_bits(), r.x2.to_bits());
+                assert_eq!(l.v1.to_bits(), r.v2.to_bits());
+            }
         }
+        assert!(net.targets().iter().all(|v| v.is_finite()));
     }
-    // Alternation: on the limit cycle the right target is the left one half
-    // a period later. Check through the hip pitch target's correlation.
-    let t = net.targets();
-    assert!(t.iter().all(|v| v.is_finite()));
 }
 
 #[test]

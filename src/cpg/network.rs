@@ -135,15 +135,19 @@ impl CpgNetwork {
         let hc = self.cfg.h_c_scale * self.p.center_u01;
         let (a, b) = (self.center.p1(), self.center.p2());
         self.center = rk4_step(&self.center, k, tau1, self.p.center_c, 0.0, 0.0, h);
-        for (i, s) in self.joints.iter_mut().enumerate() {
-            let jp = &self.p.joints[i % 5];
+        let (left, right) = self.joints.split_at_mut(5);
+        for ((s, r), jp) in left.iter_mut().zip(right).zip(&self.p.joints) {
             let g = jp.gamma;
-            // Right leg: gamma -> 1 - gamma, done by exchanging the centre's
-            // two neurons (bit-exact, unlike computing 1 - (1 - gamma)).
-            let (a, b) = if i < 5 { (a, b) } else { (b, a) };
             let g1 = hc * g * a + hc * (1.0 - g) * b;
             let g2 = hc * g * b + hc * (1.0 - g) * a;
             *s = rk4_step(s, k, tau1, jp.c, g1, g2, h);
+            // The right leg's oscillator is this one with its neurons
+            // exchanged: its inputs are (g2, g1) (gamma -> 1 - gamma by
+            // exchanging the centre's neurons), its start is the exchanged
+            // state, and rk4_step treats both neurons with the same
+            // operations. So the exchange is its RK4 step bit for bit, at
+            // half the cost (tests/biped_cpg.rs integrates it in full).
+            *r = s.exchanged();
         }
     }
 

@@ -89,6 +89,17 @@ impl OscState {
         }
     }
 
+    /// The state with its two neurons exchanged (x1 ↔ x2, v1 ↔ v2).
+    #[inline]
+    pub fn exchanged(&self) -> OscState {
+        OscState {
+            x1: self.x2,
+            x2: self.x1,
+            v1: self.v2,
+            v2: self.v1,
+        }
+    }
+
     /// `[x1]+`.
     #[inline]
     pub fn p1(&self) -> f64 {
