@@ -57,12 +57,6 @@ const KEPT_LINES: &[(&str, &str)] = &[
         "scenarios/cpg-study/variant3-swarm50-block-c.toml",
         "description = \"issue 24, a control: PSO variant 3 with NEPSO's swarm of 50, paper-fit robot, Table 10 settings otherwise, the 20 seeds of block C\"",
     ),
-    // A comment, but the adoption study running now reads this file as its
-    // robot base; it is fixed after that study.
-    (
-        "scenarios/paper-fit/fig17-cpg-search.toml",
-        "# The paper-fit robot (issue 14): Table 10's search under the one robot",
-    ),
 ];
 
 fn root() -> PathBuf {

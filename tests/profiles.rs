@@ -119,7 +119,14 @@ fn committed_results_still_match_their_scenarios() {
     let mut files = Vec::new();
     scenario_files(&root().join("scenarios"), &mut files);
     let mut checked = 0;
+    let frozen = root().join("scenarios/cpg-study/bases");
     for path in files {
+        if path.starts_with(&frozen) {
+            // A frozen base keeps the name (and so the hash) of the scenario
+            // it was copied from, whose results have moved on; the sweeps
+            // built on it are checked by the test below.
+            continue;
+        }
         let Ok(s) = LoadedScenario::load(&path) else {
             continue; // a sweep file or a parameter file
         };
@@ -145,6 +152,42 @@ fn committed_results_still_match_their_scenarios() {
         checked >= 16,
         "only {checked} scenarios have committed results"
     );
+}
+
+/// Every committed folder sweep (`folders = true` under scenarios/cpg-study/)
+/// still expands to the readings its folders hold: each reading's content
+/// hash is its folder's `scenario.hash`, and every slice is finished. A
+/// change to a base that a committed sweep runs on (the paper-fit robot's
+/// adoption, say) fails here unless the sweep points at a frozen copy.
+#[test]
+fn committed_folder_sweeps_still_find_their_records() {
+    use nepso::study::sweep::{estimate, folder_readings};
+    let mut sweeps = 0;
+    for e in std::fs::read_dir(root().join("scenarios/cpg-study")).unwrap() {
+        let path = e.unwrap().path();
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        if path.extension().is_none_or(|x| x != "toml") || !text.contains("\nfolders = true") {
+            continue;
+        }
+        let sw = Sweep::load(&path).unwrap();
+        let out = root().join(sw.default_out());
+        if !out.join("readings").is_dir() {
+            continue; // not run, or its records are not committed
+        }
+        let readings = folder_readings(&sw, &out, None).unwrap();
+        for r in &readings {
+            let stored = std::fs::read_to_string(r.dir.join("scenario.hash"))
+                .unwrap_or_else(|e| panic!("{}: {e}", r.dir.display()));
+            assert_eq!(r.exp.hash, stored.trim(), "{}", r.dir.display());
+        }
+        let est = estimate(&readings).unwrap();
+        assert_eq!(est.finished, est.total, "{}", path.display());
+        sweeps += 1;
+    }
+    // nepso-readings, nepso-confirm and adoption at least.
+    assert!(sweeps >= 3, "only {sweeps} committed folder sweeps");
 }
 
 /// The reading of the numerical study at `rank` in the confirmation's
