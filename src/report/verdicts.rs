@@ -185,6 +185,68 @@ fn table11(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
     Ok(())
 }
 
+/// Fig. 17's order: NEPSO's search ends above every PSO's. From the
+/// adoption on block D (docs/study-cpg.md, "Adoption on block D: the
+/// decision"): the first candidate, in the rule's fixed sequence, whose
+/// NEPSO row passes and decides, with its one-sided Mann–Whitney test (T2)
+/// against each PSO; without one, the order is not reproduced.
+fn fig17_order(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
+    const CLAIM: &str = "Fig. 17: NEPSO's search ends above every PSO's";
+    const FILE: &str = "cpg-study/adoption.csv";
+    let path = results.join(FILE);
+    if !path.exists() {
+        out.push(missing(CLAIM, FILE));
+        return Ok(());
+    }
+    let t = CsvTable::load(&path)?;
+    let nepso = t.rows_where("method", "NEPSO")?;
+    let adopted = nepso
+        .iter()
+        .find(|r| t.text(r, "passes") == "yes" && t.text(r, "decides") == "yes");
+    let shown = adopted.or(nepso.first());
+    let Some(n) = shown else {
+        out.push(missing(CLAIM, FILE));
+        return Ok(());
+    };
+    let candidate = t.text(n, "candidate").to_string();
+    let psos: Vec<&Vec<String>> = t
+        .rows_where("candidate", &candidate)?
+        .into_iter()
+        .filter(|r| t.text(r, "method") != "NEPSO")
+        .collect();
+    let median = |r: &[String]| {
+        t.num(r, "median_final")
+            .map_or("–".into(), |m| format!("{m:.2}"))
+    };
+    let worst = psos
+        .iter()
+        .map(|r| t.num(r, "mannwhitney_p"))
+        .try_fold(0.0_f64, |w, p| p.map(|p| w.max(p)));
+    out.push(Verdict {
+        claim: CLAIM.into(),
+        source: FILE.into(),
+        measured: format!(
+            "`{candidate}` (block D, {} seeds): NEPSO's median final {}, the PSOs' {} \
+             (one-sided Mann–Whitney, largest {})",
+            t.text(n, "seeds"),
+            median(n),
+            psos.iter()
+                .map(|r| median(r))
+                .collect::<Vec<_>>()
+                .join(", "),
+            p_text(worst)
+        ),
+        verdict: if adopted.is_some() {
+            format!(
+                "reproduced under the adopted NEPSO reading `{candidate}` (the paper-fit robot)"
+            )
+        } else {
+            "not reproduced: no candidate passes".into()
+        },
+    });
+    Ok(())
+}
+
 /// Fig. 17: NEPSO's gait walks (47.9 is a walk of about 1.4 m). From the
 /// NEPSO confirmation (issue 24) when it is committed, else from the
 /// paper-fit robot's block-B search.
@@ -403,6 +465,7 @@ pub fn verdicts(results: &Path) -> Result<Vec<Verdict>> {
     let mut v = Vec::new();
     numerical(results, &mut v)?;
     table11(results, &mut v)?;
+    fig17_order(results, &mut v)?;
     walk(results, &mut v)?;
     time(results, &mut v)?;
     Ok(v)
@@ -508,5 +571,58 @@ mod tests {
             .unwrap()
             .unwrap();
         assert!(v.verdict.starts_with("not reproduced"));
+    }
+
+    /// An adoption table under `results/cpg-study/adoption.csv` of a temp
+    /// folder, and the Fig. 17 order verdict read from it.
+    fn order_verdict(rows: &[&str]) -> Verdict {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("cpg-study")).unwrap();
+        let mut text = String::from(
+            "candidate,method,seeds,eq28_runs,walk_runs,median_final,fisher_p,mannwhitney_p,\
+             table69_fit,passes,decides\n",
+        );
+        for r in rows {
+            text.push_str(r);
+            text.push('\n');
+        }
+        std::fs::write(dir.path().join("cpg-study/adoption.csv"), text).unwrap();
+        let mut v = Vec::new();
+        fig17_order(dir.path(), &mut v).unwrap();
+        v.pop().unwrap()
+    }
+
+    #[test]
+    fn the_order_verdict_is_the_first_adopted_candidate() {
+        let rows = [
+            "A,V3,30,18,2,22.0,0.002,0.009,0.27,yes,yes",
+            "A,NEPSO,30,28,2,27.6,,,0.27,yes,yes",
+            "B,V3,30,13,2,1.8,0.003,0.00001,0.27,no,yes",
+            "B,NEPSO,30,24,8,33.0,,,0.27,no,yes",
+        ];
+        let v = order_verdict(&rows);
+        assert_eq!(
+            v.verdict,
+            "reproduced under the adopted NEPSO reading `A` (the paper-fit robot)"
+        );
+        assert!(
+            v.measured.ends_with("NEPSO's median final 27.60, the PSOs' 22.00 (one-sided Mann–Whitney, largest p = 0.009)"),
+            "{}",
+            v.measured
+        );
+        // A fails; B passes but decides nothing (the sequence stopped at A).
+        let rows = [
+            "A,V3,30,18,2,22.0,0.002,0.09,0.27,no,yes",
+            "A,NEPSO,30,28,2,27.6,,,0.27,no,yes",
+            "B,V3,30,13,2,1.8,0.003,0.00001,0.27,yes,no",
+            "B,NEPSO,30,24,8,33.0,,,0.27,yes,no",
+        ];
+        let v = order_verdict(&rows);
+        assert_eq!(v.verdict, "not reproduced: no candidate passes");
+        assert!(
+            v.measured.starts_with("`A` (block D, 30 seeds)"),
+            "{}",
+            v.measured
+        );
     }
 }
