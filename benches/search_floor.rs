@@ -49,7 +49,8 @@
 //! Each line is the median over `--reps` repetitions of its ratio to that
 //! repetition's floor. Target: search time / floor <= 1.10.
 //!
-//! `cargo bench --bench search_floor [-- --generations 3 --runs 1 --reps 5 --paper-fit]`;
+//! `cargo bench --bench search_floor [-- --generations 3 --runs 1 --reps 5 --paper-fit]`
+//! (or `--scenario <file>`, relative to the crate root);
 //! `-- --episodes-only` runs the search once, then its episodes again in
 //! this process and nothing else (for `perf record` or `valgrind
 //! --tool=callgrind`).
@@ -594,10 +595,13 @@ fn main() {
     let runs: usize = arg(&args, "--runs", 1);
     let reps: usize = arg(&args, "--reps", 5).max(1);
     let paper_fit = args.iter().any(|a| a == "--paper-fit");
-    let file = if paper_fit {
-        "scenarios/paper-fit/fig17-cpg-search.toml"
-    } else {
-        "scenarios/fig17-cpg-search.toml"
+    // `--scenario` measures any robot scenario (e.g. the paper-fit robot
+    // before the adoption, scenarios/cpg-study/bases/fig17-cpg-search.toml).
+    let file = arg(&args, "--scenario", String::new());
+    let file = match (file.is_empty(), paper_fit) {
+        (false, _) => file.as_str(),
+        (true, true) => "scenarios/paper-fit/fig17-cpg-search.toml",
+        (true, false) => "scenarios/fig17-cpg-search.toml",
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = reduced(
