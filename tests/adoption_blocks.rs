@@ -2,7 +2,8 @@
 //! robot's (seed 1444, 30 runs) and the functions' (seed 4004, 100 runs),
 //! share no run seed and no initial-swarm seed with any other seed block of
 //! the project: every `experiment.seed` and `sweep.seed` of every file under
-//! `scenarios/`, and the seeds the docs pass on the command line. The
+//! `scenarios/` (but the files that run these blocks, [`own_files`]), and
+//! the seeds the docs pass on the command line. The
 //! streams are the project's own (`nepso::seed::run_seed`, `init_seed`),
 //! over every method label of every scenario file, the swarm sizes and the
 //! boxes the blocks' problems have.
@@ -213,15 +214,19 @@ fn block_functions() -> Block {
     }
 }
 
+/// The files that run block D or the functions' block: the adoption's own,
+/// and the paper-fit robot's scenario and its quick copy, which run block D
+/// since the adoption, as its protocol said they would (docs/study-cpg.md).
 fn own_files() -> Vec<PathBuf> {
-    let dir = root().join("scenarios/cpg-study");
     [
-        "adoption.toml",
-        "adoption-context.toml",
-        "adoption-functions.toml",
+        "cpg-study/adoption.toml",
+        "cpg-study/adoption-context.toml",
+        "cpg-study/adoption-functions.toml",
+        "paper-fit/fig17-cpg-search.toml",
+        "quick/paper-fit/fig17-cpg-search.toml",
     ]
     .iter()
-    .map(|f| dir.join(f))
+    .map(|f| root().join("scenarios").join(f))
     .collect()
 }
 
