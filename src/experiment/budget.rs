@@ -184,6 +184,9 @@ impl Budget {
 pub(crate) fn budget_line(s: &Scenario) -> Option<String> {
     let p = PaperProtocol::of(s);
     let b = Budget::of(s);
+    if b.other_swarms.is_empty() && b.variant3_swarm.is_none() {
+        return Some(context_only_line(s, &b));
+    }
     if b.is_papers(&p) {
         return None;
     }
@@ -218,6 +221,26 @@ pub(crate) fn budget_line(s: &Scenario) -> Option<String> {
         parts.join(", "),
         p.describe()
     ))
+}
+
+/// The line of a scenario without a method of the paper (context rows
+/// only, e.g. CMA-ES and random search): each method's own budget, since
+/// there is no paper budget to set it against.
+fn context_only_line(s: &Scenario, b: &Budget) -> String {
+    let mut parts: Vec<String> = s
+        .methods
+        .iter()
+        .map(|m| format!("{} {} × {} generations", m.name, m.swarm, m.generations))
+        .collect();
+    if let Some(t) = b.t_pre {
+        parts.push(format!("T_pre {t} s"));
+    }
+    let unit = if s.biped.is_some() { "seeds" } else { "runs" };
+    parts.push(format!("{} {unit}", b.runs));
+    format!(
+        "budget: no method of the paper, context rows only: {}",
+        parts.join(", ")
+    )
 }
 
 #[cfg(test)]
@@ -259,6 +282,16 @@ mod tests {
         ] {
             assert_eq!(budget_line(&scenario(full)), None, "{full}");
         }
+    }
+
+    #[test]
+    fn context_rows_alone_get_their_own_budget() {
+        let line = budget_line(&scenario("scenarios/cpg-study/adoption-context.toml")).unwrap();
+        assert_eq!(
+            line,
+            "budget: no method of the paper, context rows only: CMA-ES (not in paper) 13 × 192 \
+             generations, Random search (not in paper) 50 × 50 generations, T_pre 10 s, 30 seeds"
+        );
     }
 
     #[test]
