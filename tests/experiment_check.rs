@@ -21,6 +21,7 @@
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
 use crate::support::disk::plain;
+use crate::support::folders::cbor_count as count;
 use crate::support::tiny::BIPED;
 use nepso::experiment::store::{self, FileKind, RunRecord};
 use std::collections::BTreeMap;
@@ -344,16 +345,6 @@ fn damaged_and_foreign_records_are_named_quarantined_and_rerun() {
     std::fs::write(bad.join("runs/m00-r0001.cbor"), b"").unwrap();
     ok(&["check", s(&bad), "--quarantine"]);
     assert!(q.join("runs/m00-r0001.cbor").is_file() && q.join("runs/m00-r0001.2.cbor").is_file());
-}
-
-fn count(dir: &Path) -> usize {
-    std::fs::read_dir(dir)
-        .map(|d| {
-            d.filter_map(Result::ok)
-                .filter(|e| e.path().extension().is_some_and(|x| x == "cbor"))
-                .count()
-        })
-        .unwrap_or(0)
 }
 
 #[test]

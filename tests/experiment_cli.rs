@@ -6,6 +6,7 @@
 //! are refused with the file and the field named.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::folders::cbor_count as count;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -48,16 +49,6 @@ fn outputs(dir: &Path) -> (String, String, Option<String>) {
     let r = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
     let best = std::fs::read_to_string(dir.join("best-params.csv")).ok();
     (r("curves.csv"), r("summary.csv"), best)
-}
-
-fn count(dir: &Path) -> usize {
-    std::fs::read_dir(dir)
-        .map(|d| {
-            d.filter_map(Result::ok)
-                .filter(|e| e.path().extension().is_some_and(|x| x == "cbor"))
-                .count()
-        })
-        .unwrap_or(0)
 }
 
 /// Start a slow run (a delay after every generation), wait until `ready`

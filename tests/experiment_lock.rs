@@ -10,7 +10,7 @@
 //! bytes.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use crate::support::folders::assert_same_outputs;
+use crate::support::folders::{assert_same_outputs, run_args};
 use crate::support::tiny::BIPED;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -29,23 +29,6 @@ fn nepso(args: &[&str]) -> Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// `nepso run` of the tiny search into `out`: one thread, no timing (so
-/// that every file is reproducible), quiet; then `extra`.
-fn run_args<'a>(scenario: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
-    let mut a = vec![
-        "run",
-        s(scenario),
-        "--out",
-        s(out),
-        "--quiet",
-        "--threads",
-        "1",
-        "--no-timing",
-    ];
-    a.extend_from_slice(extra);
-    a
 }
 
 /// The tiny scenario in `tmp`, and a lone run of it in `tmp/lone`.

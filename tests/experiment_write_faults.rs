@@ -15,7 +15,7 @@
 //!   that each write of a run is seen failing. It runs everywhere.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use crate::support::folders::{assert_no_partial_file, assert_same_outputs};
+use crate::support::folders::{assert_no_partial_file, assert_same_outputs, run_args};
 use crate::support::tiny::BIPED;
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -33,16 +33,7 @@ fn s(p: &Path) -> &str {
 /// or unset.
 fn run(scenario: &Path, out: &Path, resume: bool, fail: Option<usize>) -> Output {
     let mut c = Command::new(env!("CARGO_BIN_EXE_nepso"));
-    c.args([
-        "run",
-        s(scenario),
-        "--out",
-        s(out),
-        "--quiet",
-        "--threads",
-        "1",
-        "--no-timing",
-    ]);
+    c.args(run_args(scenario, out, &[]));
     if resume {
         c.arg("--resume");
     }

@@ -1,10 +1,41 @@
 //! Output folders of `nepso run` compared file by file: what a lone run
 //! wrote against what a disturbed one did (`tests/experiment_lock.rs`,
-//! `tests/experiment_write_faults.rs`).
+//! `tests/experiment_write_faults.rs`); the arguments of such a run, and
+//! the count of its records or checkpoints.
 
 use nepso::experiment::store::{self, Checkpoint, RunRecord};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+/// `nepso run` of a tiny search into `out`: one thread, no timing (so that
+/// every file is reproducible), quiet; then `extra`.
+pub fn run_args<'a>(scenario: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
+    let path = |p: &'a Path| p.to_str().expect("a UTF-8 path");
+    let mut a = vec![
+        "run",
+        path(scenario),
+        "--out",
+        path(out),
+        "--quiet",
+        "--threads",
+        "1",
+        "--no-timing",
+    ];
+    a.extend_from_slice(extra);
+    a
+}
+
+/// How many `.cbor` files (records or checkpoints) `dir` holds; 0 when it
+/// does not exist yet.
+pub fn cbor_count(dir: &Path) -> usize {
+    std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|e| e.path().extension().is_some_and(|x| x == "cbor"))
+                .count()
+        })
+        .unwrap_or(0)
+}
 
 /// Every file below `dir` (relative path -> bytes).
 pub fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
