@@ -4,7 +4,7 @@
 //! per method, and the medians over rounds are printed. A run is timed
 //! whole (no clock inside); its evaluations are timed apart by replaying
 //! the positions it asked for, so "without f()" is the whole run less the
-//! replay. The ratios of issue 16 follow, each from this one run: the
+//! replay. The speed study's ratios (docs/performance.md) follow, each from this one run: the
 //! canonical PSO's swarm time / its evaluation time, NEPSO / canonical PSO
 //! (the paper's is 19864.479 / 5599.437 = 3.55), e_best per particle / per
 //! swarm, and asynchronous / synchronous NEPSO (one ask per particle).
@@ -186,7 +186,7 @@ fn main() {
     sweep_throughput();
 }
 
-/// The table of medians and the ratios of issue 16.
+/// The table of medians and the speed study's ratios (docs/performance.md).
 fn report(
     methods: &[(String, Box<dyn Solver>)],
     whole: &mut [Vec<f64>],
@@ -219,10 +219,10 @@ fn report(
     }
     println!(
         "  (us/run: whole run, no clock inside; f(): the run's evaluations replayed; \
-         clocked: a clock around every evaluate_batch, as before issue 16)"
+         clocked: a clock around every evaluate_batch, as before the speed study)"
     );
     let (canon, nep, particle, asynchronous) = (med[0], med[4], med[7], med[8]);
-    println!("ratios (one run of this benchmark; targets of issue 16):");
+    println!("ratios (one run of this benchmark; targets of docs/performance.md):");
     println!(
         "  canonical PSO, swarm / f():                   {:.2}  (target <= 0.2)",
         canon.2 / canon.1

@@ -1,4 +1,4 @@
-//! The search against ODE's own step (issue 33): a Table 10 search of the
+//! The search against ODE's own step (docs/performance.md): a Table 10 search of the
 //! CPG biped (`scenarios/fig17-cpg-search.toml`, or `--paper-fit` for
 //! `scenarios/paper-fit/fig17-cpg-search.toml`; the five methods with
 //! Table 10's swarms, reduced to `--generations` generations and `--runs`

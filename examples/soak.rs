@@ -1,4 +1,4 @@
-//! The soak (issue 33, `make soak`): many biped evaluations through the
+//! The soak (`make soak`): many biped evaluations through the
 //! persistent sandbox workers of one `BipedProblem` (as a search makes
 //! them: `outcomes` of a batch, one generation after another), with fresh
 //! uniform random candidates in every batch.

@@ -1,4 +1,4 @@
-//! Each robot reading of issue 9 changes what it should (small, seeded,
+//! Each robot reading (docs/interpretations/biped.md) changes what it should (small, seeded,
 //! in-process episodes of a few seconds).
 #![cfg(feature = "biped")] // the robot floor (ARCHITECTURE.md)
 use nepso::biped::{BipedConfig, BipedProblem, FallCriterion, Outcome};

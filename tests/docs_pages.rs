@@ -3,8 +3,9 @@
 //!
 //! * **No issue numbers.** An issue tracker is not part of the repository,
 //!   so "issue 24" tells a reader nothing; a page names the study, the
-//!   section or the commit instead. Every tracked `*.md` and every tracked
-//!   `scenarios/**/*.toml` is read, and the words "issue" or "issues"
+//!   section or the commit instead. Every tracked `*.md`, every tracked
+//!   `scenarios/**/*.toml` and every tracked source file (`*.rs`, `*.py`,
+//!   `*.pyi`: their comments) is read, and the words "issue" or "issues"
 //!   (any case, at a word's start) followed by optional blanks, `-`, `_` or
 //!   `#` and then a digit fail, also across a line break and in a heading's
 //!   anchor (`...-issue-33`). What is left out is listed in [`EXCLUDED`]
@@ -24,11 +25,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Pages left out of the citation check, each with its reason.
-const EXCLUDED: &[(&str, &str)] = &[(
-    "results/REPORT.md",
-    "written by `nepso report --page`; it quotes the scenarios' \
-     `description` values, which are kept (see KEPT_LINES)",
-)];
+const EXCLUDED: &[(&str, &str)] = &[
+    (
+        "results/REPORT.md",
+        "written by `nepso report --page`; it quotes the scenarios' \
+         `description` values, which are kept (see KEPT_LINES)",
+    ),
+    (
+        "tests/docs_pages.rs",
+        "this test: its planted pages cite issues on purpose",
+    ),
+];
 
 /// Lines that still cite an issue, kept on purpose: (file, the whole line).
 /// An entry that no longer matches a line fails, so the list shrinks when
@@ -150,6 +157,10 @@ fn without_kept_lines(path: &str, text: &str) -> (String, Vec<&'static str>) {
 fn no_page_cites_an_issue_number() {
     let mut files = tracked("*.md");
     files.extend(tracked("scenarios/*.toml"));
+    // The code's comments and doc comments are read by newcomers too.
+    for code in ["*.rs", "*.py", "*.pyi"] {
+        files.extend(tracked(code));
+    }
     let mut problems = Vec::new();
     for (path, _) in EXCLUDED {
         if !files.iter().any(|f| f == path) {
@@ -184,7 +195,7 @@ fn no_page_cites_an_issue_number() {
         "name the study, the section or the commit instead:\n{}",
         problems.join("\n")
     );
-    eprintln!("{checked} pages and scenario files cite no issue number");
+    eprintln!("{checked} pages, scenario and source files cite no issue number");
 }
 
 /// The text without fenced code blocks and inline code spans (replaced by

@@ -4,7 +4,7 @@
 //! next number of the random stream, which pins how many draws were made).
 //!
 //! The hashes were produced by the code at commit 2d7b50a, before the swarm
-//! core was reorganised for speed (issue 16). A speed change must leave
+//! core was reorganised for speed (docs/performance.md). A speed change must leave
 //! every one of them unchanged; a deliberate change of an algorithm has to
 //! re-record them (`NEPSO_PIN_PRINT=1 cargo test --release --test
 //! optim_pinned -- --nocapture` prints the table) and say why.

@@ -86,8 +86,8 @@ fn check_folder(dir: &Path, profiles: usize) {
 #[test]
 fn profiles_are_the_readings_they_name() {
     // Four table profiles each; the paper-fit folders also hold the
-    // paper-fit robot's Table 10 search (issue 14; the quick one with
-    // T_pre 3 s and 2 runs, issue 26).
+    // paper-fit robot's Table 10 search (the quick one with
+    // T_pre 3 s and 2 runs).
     for (d, n) in [
         ("scenarios/literal", 4),
         ("scenarios/paper-fit", 5),

@@ -1,4 +1,4 @@
-//! The first run says what it shows (issue 26): `nepso reproduce` prints a
+//! The first run says what it shows: `nepso reproduce` prints a
 //! budget line above each table, then the verdicts of the committed
 //! results, then the report's path, its last line; the report exists and
 //! every image and file it links exists; and the verdicts follow the

@@ -1,4 +1,4 @@
-"""The soak (issue 33, `make soak`), from Python: many biped evaluations
+"""The soak (`make soak`), from Python: many biped evaluations
 through `nepso.biped.evaluate_many`, in batches of fresh uniform random
 candidates, each batch one call (whose persistent sandbox workers live as
 long as the call).

@@ -1,6 +1,6 @@
 """NEPSO as a new user meets it: no argument but the box and a seed, the
 paper-fit profile, Table 5's parameters; and the same numbers as the
-committed paper-fit Table 8 scenario (issue 15's "done when")."""
+committed paper-fit Table 8 scenario (the Python package's promise in docs/python.md)."""
 
 import csv
 

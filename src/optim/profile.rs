@@ -1,4 +1,4 @@
-//! The two named readings of the optimisers (issue 8's study of Tables
+//! The two named readings of the optimisers (the study of Tables
 //! 6–9, docs/study-numerical.md), in one place:
 //!
 //! * [`Profile::Literal`]: the paper as printed, with the documented

@@ -164,7 +164,7 @@ pub fn load_folder(dir: &Path) -> Result<FolderResult> {
             out.interpretation
                 .push(("biped.tau1_range".to_string(), render_value(&r)));
         }
-        // The robot readings and the robust objective of issue 9 too.
+        // The robot readings and the robust objective too.
         let biped = v.get("biped");
         for (table, keys) in [
             ("robust", &["episodes", "rel", "aggregate", "quantile"][..]),

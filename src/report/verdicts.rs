@@ -122,7 +122,7 @@ fn numerical(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
     Ok(())
 }
 
-/// Table 11 from issue 14's confirmation (block B): the rank-1 reading is
+/// Table 11 from the Table 11 confirmation (block B): the rank-1 reading is
 /// the paper-fit robot.
 fn table11(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
     const FILE: &str = "cpg-study/confirmation.csv";
@@ -248,7 +248,7 @@ fn fig17_order(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
 }
 
 /// Fig. 17: NEPSO's gait walks (47.9 is a walk of about 1.4 m). From the
-/// NEPSO confirmation (issue 24) when it is committed, else from the
+/// NEPSO confirmation (block C) when it is committed, else from the
 /// paper-fit robot's block-B search.
 fn walk(results: &Path, out: &mut Vec<Verdict>) -> Result<()> {
     const CLAIM: &str = "Fig. 17 / Table 11: NEPSO's search walks (47.9)";
@@ -404,7 +404,7 @@ fn confirmation_verdict(t: &CsvTable, claim: &str, source: &str) -> Result<Optio
     }))
 }
 
-/// The leader of the screen of NEPSO's readings (issue 24), while its
+/// The leader of the screen of NEPSO's readings (block A), while its
 /// confirmation is not committed: "screen (block A): `reading` walks in
 /// a of n seeds, Tables 6–9 fit f".
 fn screen_leader(results: &Path) -> Result<Option<String>> {

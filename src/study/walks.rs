@@ -1,4 +1,4 @@
-//! `nepso report --walks DIR...`: issue 24's walk score for plain `nepso
+//! `nepso report --walks DIR...`: the NEPSO screen's walk score for plain `nepso
 //! run` folders of the biped, such as the confirmation's control, which is
 //! not a sweep reading. Each run's final best is replayed (one nominal
 //! episode of the folder's own robot) for torso_x and S_max, and counted

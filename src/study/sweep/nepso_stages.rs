@@ -1,5 +1,5 @@
-//! The later stages of the screen of NEPSO's own open points (issue 24;
-//! the design was fixed before the runs in docs/study-cpg.md, "NEPSO's
+//! The later stages of the screen of NEPSO's own open points (the
+//! design was fixed before the runs in docs/study-cpg.md, "NEPSO's
 //! own open points on the robot"): from the walk ranking of the readings
 //! finished so far,
 //!

@@ -126,7 +126,7 @@ pub struct SweepSection {
     #[serde(default, skip_serializing_if = "is_false")]
     pub share_jobs: bool,
     /// Folder sweeps: how the score table ranks readings; default
-    /// `table11_shape` (issue 14's ranking).
+    /// `table11_shape` (the Table 11 confirmation's ranking).
     #[serde(default, skip_serializing_if = "RankBy::is_default")]
     pub rank_by: RankBy,
     /// Folder sweeps: the Tables 6–9 fit of every reading. The named sweep
@@ -182,10 +182,10 @@ pub struct PriorReading {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum RankBy {
-    /// Issue 14: `shape`, then `baselines_under_eq27`, then `table11_fit`.
+    /// The Table 11 screen's ranking: `shape`, then `baselines_under_eq27`, then `table11_fit`.
     #[default]
     Table11Shape,
-    /// Issue 24: `walk_shape`, then `shape`, then NEPSO's median walk
+    /// The NEPSO screen's ranking: `walk_shape`, then `shape`, then NEPSO's median walk
     /// distance (torso_x + S_max of its runs' final bests), then
     /// `table11_fit`.
     WalkShape,

@@ -1,5 +1,5 @@
 //! The Tables 6–9 fit of a folder sweep's readings (`[sweep] table69`,
-//! issue 24: "one NEPSO for the whole paper"). The named sweep file gives
+//! the NEPSO screen's "one NEPSO for the whole paper"). The named sweep file gives
 //! the bases (the four table scenarios), the seed block and the runs; its
 //! readings are replaced by the folder sweep's own (the same names and
 //! overrides, less the `biped.` ones, which a test function does not

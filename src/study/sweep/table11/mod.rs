@@ -1,4 +1,4 @@
-//! The Table 11 score of a folder sweep of the biped (issue 14; the score
+//! The Table 11 score of a folder sweep of the biped (the score
 //! was fixed before the runs in docs/study-cpg.md, "Table 11 by its own
 //! protocol"):
 //!

@@ -47,7 +47,7 @@ impl RunEnd {
 }
 
 /// A run *walks* when its final best is in eq. 28 with torso_x + S_max of
-/// at least this many metres in T_pre (issue 24's score, fixed before the
+/// at least this many metres in T_pre (the NEPSO screen's score, fixed before the
 /// runs in docs/study-cpg.md): Table 11's 47.9 = C_add + 20 (torso_x +
 /// S_max) needs about 1.4 m, a stander about 0.
 pub const WALK_METRES: f64 = 1.0;
@@ -276,6 +276,6 @@ pub fn ranking(scores: &[ReadingScore], rank: RankBy) -> Vec<usize> {
 }
 
 /// Readings whose Tables 6–9 fit is at most this are marked in the walk
-/// screen's table (issue 24; the paper-fit profile fits to 0.293 on its
+/// screen's table (the paper-fit profile fits to 0.293 on its
 /// confirmation block): "one NEPSO for the whole paper".
 pub const TABLE69_FIT_MARK: f64 = 0.35;
