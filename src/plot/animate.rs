@@ -83,6 +83,8 @@ pub fn animate_gait(
     )?;
     enc.set_repeat(gif::Repeat::Infinite)?;
     let mut rgb = vec![255u8; (w * h * 3) as usize];
+    // The last frame's pixels and palette indices.
+    let mut last_rgb = Vec::new();
     let mut prev: Option<Vec<u8>> = None;
     let mut upto = 0usize;
     for &t in &times {
@@ -94,12 +96,15 @@ pub fn animate_gait(
             scene.draw(&root, upto, t, title)?;
             root.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
         }
-        let idx: Vec<u8> = rgb.chunks_exact(3).map(quantise).collect();
+        let mut idx = vec![0u8; (w * h) as usize];
+        let last = prev.as_deref().map(|p| (&last_rgb[..], p));
+        quantise_rows(&rgb, last, w as usize, &mut idx);
         let frame = match &prev {
             None => full_frame(&idx, w, h),
             Some(p) => diff_frame(p, &idx, w, h),
         };
         enc.write_frame(&frame)?;
+        last_rgb.clone_from(&rgb);
         prev = Some(idx);
     }
     drop(enc);
@@ -126,9 +131,41 @@ fn palette() -> Vec<u8> {
     p
 }
 
+/// A channel's level in the cube: the nearest of 0, 51, ..., 255.
+const LEVEL: [u8; 256] = levels();
+
+const fn levels() -> [u8; 256] {
+    let mut t = [0u8; 256];
+    let mut c = 0;
+    while c < 256 {
+        t[c] = ((c as u16 * 5 + 127) / 255) as u8;
+        c += 1;
+    }
+    t
+}
+
 fn quantise(px: &[u8]) -> u8 {
-    let level = |c: u8| (u16::from(c) * 5 + 127) / 255;
-    (level(px[0]) * 36 + level(px[1]) * 6 + level(px[2])) as u8
+    LEVEL[usize::from(px[0])] * 36 + LEVEL[usize::from(px[1])] * 6 + LEVEL[usize::from(px[2])]
+}
+
+/// The palette index of every pixel of `rgb` (rows of `w` pixels) into
+/// `idx`. A row equal to the last frame's (`last`: its pixels and indices)
+/// takes the last frame's indices, since the gait moves in a small part of
+/// the picture: the same indices as quantising it again, at a fraction of
+/// the cost (which the unoptimised test build notices).
+fn quantise_rows(rgb: &[u8], last: Option<(&[u8], &[u8])>, w: usize, idx: &mut [u8]) {
+    for (y, out) in idx.chunks_exact_mut(w).enumerate() {
+        let row = &rgb[y * w * 3..(y + 1) * w * 3];
+        if let Some((last_rgb, last_idx)) = last {
+            if row == &last_rgb[y * w * 3..(y + 1) * w * 3] {
+                out.copy_from_slice(&last_idx[y * w..(y + 1) * w]);
+                continue;
+            }
+        }
+        for (x, o) in out.iter_mut().enumerate() {
+            *o = quantise(&row[3 * x..3 * x + 3]);
+        }
+    }
 }
 
 fn full_frame(idx: &[u8], w: u32, h: u32) -> gif::Frame<'static> {
@@ -481,6 +518,34 @@ mod tests {
             assert_eq!(&p[3 * i..3 * i + 3], &px[..]);
         }
         assert!(quantise(&[255, 255, 255]) < TRANSPARENT);
+    }
+
+    #[test]
+    fn the_level_table_is_the_rounding_it_replaces() {
+        for c in 0..=255u8 {
+            assert_eq!(
+                u16::from(LEVEL[usize::from(c)]),
+                (u16::from(c) * 5 + 127) / 255
+            );
+        }
+    }
+
+    #[test]
+    fn rows_taken_from_the_last_frame_are_those_quantising_gives() {
+        let (w, h) = (5usize, 4usize);
+        let fresh = |rgb: &[u8]| {
+            let mut idx = vec![0u8; w * h];
+            quantise_rows(rgb, None, w, &mut idx);
+            idx
+        };
+        let a: Vec<u8> = (0..w * h * 3).map(|i| (i * 37 % 256) as u8).collect();
+        let mut b = a.clone();
+        b[3 * w + 4] ^= 0x80; // one channel of row 1 changes
+        let (ia, ib) = (fresh(&a), fresh(&b));
+        assert_ne!(ia, ib, "the change must reach an index for this test");
+        let mut reused = vec![0u8; w * h];
+        quantise_rows(&b, Some((&a, &ia)), w, &mut reused);
+        assert_eq!(reused, ib);
     }
 
     #[test]
