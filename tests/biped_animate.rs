@@ -9,25 +9,12 @@
 //! first, middle and last frame of each GIF as PNG into DIR, to look at.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::ok;
 use nepso::plot::animate::{frame_times, DELAY_CS};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
-}
-
-fn nepso(args: &[&str]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .output()
-        .expect("the nepso binary runs");
-    assert!(
-        o.status.success(),
-        "nepso {args:?} failed:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
 /// Decode a GIF into its composed RGB frames and their delays.
@@ -110,10 +97,10 @@ fn render_animates_a_committed_ten_second_gait() {
     for f in ["scenario.toml", "best-params.csv"] {
         std::fs::copy(repo("results/fig17-cpg-search").join(f), run.join(f)).unwrap();
     }
-    nepso(&["gaits", run.to_str().unwrap()]);
+    ok(&["gaits", run.to_str().unwrap()]);
     let csv = tmp.path().join("nepso-trajectory.csv");
     std::fs::copy(run.join("gaits/nepso-trajectory.csv"), &csv).unwrap();
-    let out = nepso(&["render", csv.to_str().unwrap(), "--animate"]);
+    let out = ok(&["render", csv.to_str().unwrap(), "--animate"]);
     assert!(out.contains("201 frames"), "{out}");
     // Beside the stills, with the same base name.
     for ext in ["svg", "png", "gif"] {
@@ -131,7 +118,7 @@ fn evaluate_animates_beside_its_picture_and_render_takes_folders() {
     let pic = tmp.path().join("walker");
     let traj = tmp.path().join("sub/walker-trajectory.csv");
     std::fs::create_dir_all(traj.parent().unwrap()).unwrap();
-    let out = nepso(&[
+    let out = ok(&[
         "evaluate",
         repo("scenarios/gaits/walker-quick-es-seed4.toml")
             .to_str()
@@ -145,7 +132,7 @@ fn evaluate_animates_beside_its_picture_and_render_takes_folders() {
     assert!(out.contains("animation"), "{out}");
     check(&tmp.path().join("walker.gif"), 10.0, "evaluate");
     // A folder: every *-trajectory.csv below it, GIF only.
-    let out = nepso(&[
+    let out = ok(&[
         "render",
         tmp.path().to_str().unwrap(),
         "--animate",

@@ -20,30 +20,15 @@
 //! first checkpoint): a truncated checkpoint and one of another job.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::{nepso, said};
 use crate::support::disk::plain;
 use crate::support::folders::cbor_count as count;
 use crate::support::tiny::BIPED;
 use nepso::experiment::store::{self, FileKind, RunRecord};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
-
-fn nepso(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .output()
-        .expect("the nepso binary runs")
-}
-
-/// stdout and stderr.
-fn said(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
 
 fn ok(args: &[&str]) -> String {
     let o = nepso(args);

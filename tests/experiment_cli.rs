@@ -6,6 +6,7 @@
 //! are refused with the file and the field named.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::nepso;
 use crate::support::folders::cbor_count as count;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -21,13 +22,6 @@ fn small_async() -> PathBuf {
 
 fn biped_small() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/biped-small.toml")
-}
-
-fn nepso(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .output()
-        .expect("the nepso binary runs")
 }
 
 fn ok(args: &[&str]) -> Output {

@@ -4,23 +4,10 @@
 //! trajectories left the repository (pinned by length and FNV-1a hash).
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::ok;
 use crate::support::tiny::BIPED;
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
-
-fn nepso(args: &[&str]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .output()
-        .expect("the nepso binary runs");
-    assert!(
-        o.status.success(),
-        "nepso {args:?} failed:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
-}
 
 /// Every file of `dir` by name, with its bytes.
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
@@ -48,7 +35,7 @@ fn gaits_rebuilds_what_run_wrote() {
     std::fs::write(&scenario, BIPED).unwrap();
     let out = tmp.path().join("out");
     let (sc, o) = (scenario.to_str().unwrap(), out.to_str().unwrap());
-    nepso(&["run", sc, "--out", o, "--quiet", "--threads", "1"]);
+    ok(&["run", sc, "--out", o, "--quiet", "--threads", "1"]);
     let gaits = out.join("gaits");
     let ran = files(&gaits);
     for stem in ["pso-variant-3", "nepso"] {
@@ -59,7 +46,7 @@ fn gaits_rebuilds_what_run_wrote() {
     assert_eq!(ran.len(), 6, "{:?}", ran.keys());
 
     std::fs::remove_dir_all(&gaits).unwrap();
-    let printed = nepso(&["gaits", o]);
+    let printed = ok(&["gaits", o]);
     assert!(printed.contains(": 2 gaits in "), "{printed}");
     let rebuilt = files(&gaits);
     assert_eq!(
@@ -82,7 +69,7 @@ fn gaits_rebuilds_a_committed_trajectory() {
     for f in ["scenario.toml", "best-params.csv"] {
         std::fs::copy(run.join(f), dir.join(f)).unwrap();
     }
-    nepso(&["gaits", dir.to_str().unwrap()]);
+    ok(&["gaits", dir.to_str().unwrap()]);
     let csv = std::fs::read(dir.join("gaits/nepso-trajectory.csv")).unwrap();
     // `git show 780042a:results/cpg-study/paper-fit-nepso-100-generations/gaits/nepso-trajectory.csv`
     assert_eq!(

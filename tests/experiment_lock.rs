@@ -10,6 +10,7 @@
 //! bytes.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::nepso;
 use crate::support::folders::{assert_same_outputs, run_args};
 use crate::support::tiny::BIPED;
 use std::path::{Path, PathBuf};
@@ -18,13 +19,6 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-fn nepso(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .output()
-        .expect("the nepso binary runs")
 }
 
 fn stderr(o: &Output) -> String {

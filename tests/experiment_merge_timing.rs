@@ -6,20 +6,8 @@
 //! is on unless a command turns it off.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::ok;
 use std::path::Path;
-use std::process::Command;
-
-fn ok(args: &[&str]) {
-    let o = Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .output()
-        .expect("the nepso binary runs");
-    assert!(
-        o.status.success(),
-        "nepso {args:?} failed:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
 
 #[test]
 fn merge_no_timing_equals_a_whole_no_timing_run() {

@@ -5,9 +5,9 @@
 //! committed CSVs (a changed copy changes them).
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::ok_in;
 use crate::support::tiny::robot_tables;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -69,18 +69,9 @@ generations = 2
 "#
 );
 
+/// `nepso ARGS` in `cwd`, which must succeed: its stdout.
 fn nepso(args: &[&str], cwd: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    ok_in(Some(cwd), args).0
 }
 
 #[test]

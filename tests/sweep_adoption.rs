@@ -7,11 +7,10 @@
 //! rule's.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::ok_in;
 use crate::support::tiny::robot_tables;
 use crate::support::tiny::BIPED;
 use nepso::stats::fisher_exact_greater;
-use std::path::Path;
-use std::process::Command;
 
 const PRIOR: &str = r#"
 [sweep]
@@ -138,20 +137,6 @@ pycma = "cpg/pycma"
 prior = { sweep = "prior.toml", reading = "leader" }
 "#;
 
-fn nepso(dir: &Path, args: &[&str]) -> (String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    let (out, err) = (
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    );
-    assert!(o.status.success(), "{args:?}: {out}\n{err}");
-    (out, err)
-}
-
 fn rows(text: &str) -> Vec<Vec<String>> {
     let mut r = csv::Reader::from_reader(text.as_bytes());
     r.records()
@@ -189,9 +174,9 @@ fn an_adoption_sweep_writes_its_tables_and_decides_by_the_rule() {
          1,1,4,-3\n1,2,8,-2\n1,3,12,-1\n",
     )
     .unwrap();
-    nepso(dir, &["sweep", "prior.toml", "-q"]);
-    nepso(dir, &["run", "adoption-context.toml", "-q"]);
-    let (summary, err) = nepso(dir, &["sweep", "adoption.toml", "-q"]);
+    ok_in(Some(dir), &["sweep", "prior.toml", "-q"]);
+    ok_in(Some(dir), &["run", "adoption-context.toml", "-q"]);
+    let (summary, err) = ok_in(Some(dir), &["sweep", "adoption.toml", "-q"]);
     let out = dir.join("results/cpg");
     let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
 
@@ -300,6 +285,6 @@ fn an_adoption_sweep_writes_its_tables_and_decides_by_the_rule() {
 
     // Scoring again changes nothing.
     let before = table.clone();
-    nepso(dir, &["sweep", "adoption.toml", "--score-only", "-q"]);
+    ok_in(Some(dir), &["sweep", "adoption.toml", "--score-only", "-q"]);
     assert_eq!(read("adoption.csv"), before);
 }

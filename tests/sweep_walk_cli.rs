@@ -4,9 +4,9 @@
 //! stage 2's cases, then, once a K = 30 reading is in, the confirmation's.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
+use crate::support::bin::ok_in;
 use crate::support::tiny::BIPED;
 use std::path::Path;
-use std::process::Command;
 
 /// The tiny search of `support::tiny`, with Table 10's K: the screen's
 /// stages tell a K = 30 reading by it.
@@ -44,18 +44,9 @@ name = "uniform-fixed0.1-per_swarm-keep_eq18-k30"
 "methods.nepso.k" = 30
 "#;
 
+/// `nepso ARGS` in `dir`, which must succeed: its stdout.
 fn nepso(dir: &Path, args: &[&str]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_nepso"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    let (out, err) = (
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    );
-    assert!(o.status.success(), "{args:?}: {out}\n{err}");
-    out
+    ok_in(Some(dir), args).0
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! benches include single files of them with `#[path]`.
 
 #[cfg(feature = "cli")]
+pub mod bin;
+#[cfg(feature = "cli")]
 pub mod disk;
 #[cfg(feature = "cli")]
 pub mod folders;
