@@ -20,7 +20,7 @@
 //! first checkpoint): a truncated checkpoint and one of another job.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use crate::support::bin::{nepso, said};
+use crate::support::bin::{nepso, ok_in, said};
 use crate::support::disk::plain;
 use crate::support::folders::cbor_count as count;
 use crate::support::tiny::BIPED;
@@ -30,10 +30,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
+/// `nepso ARGS`, which must succeed: its stdout, then its stderr.
 fn ok(args: &[&str]) -> String {
-    let o = nepso(args);
-    assert!(o.status.success(), "nepso {args:?} failed:\n{}", said(&o));
-    said(&o)
+    let (out, err) = ok_in(None, args);
+    out + &err
 }
 
 fn fails(args: &[&str]) -> String {

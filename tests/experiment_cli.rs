@@ -6,10 +6,10 @@
 //! are refused with the file and the field named.
 #![cfg(feature = "cli")] // the experiments floor (ARCHITECTURE.md)
 
-use crate::support::bin::nepso;
+use crate::support::bin::{nepso, ok};
 use crate::support::folders::cbor_count as count;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn small() -> PathBuf {
@@ -22,16 +22,6 @@ fn small_async() -> PathBuf {
 
 fn biped_small() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/biped-small.toml")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let o = nepso(args);
-    assert!(
-        o.status.success(),
-        "nepso {args:?} failed:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o
 }
 
 fn s(p: &Path) -> &str {
